@@ -4,3 +4,5 @@
 //! touches bytes and sockets. See README.md and `../shared/design.md`.
 
 pub mod proto;
+pub mod config;
+pub mod geometry;

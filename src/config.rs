@@ -1,0 +1,681 @@
+//! Typed configuration, loaded from TOML.
+//!
+//! `config/default.toml` (built into the binary) is the base layer and documents every key;
+//! files given with `--config` are layered over it and need only the keys they change. The Rust
+//! `Default` impls below hold the same values (a test keeps them equal), so a partial file is
+//! valid on its own and every layer is checked by itself: an unknown key or a wrong type is
+//! reported with the file, the key and the line where it stands.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::net::Ipv4Addr;
+use std::path::{Path, PathBuf};
+
+/// The built-in defaults, with a comment per key.
+pub const DEFAULT_TOML: &str = include_str!("../config/default.toml");
+/// Name under which errors in the built-in defaults are reported.
+pub const DEFAULT_NAME: &str = "config/default.toml (built in)";
+
+/// Everything the program can be told.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    pub team: TeamConfig,
+    pub network: NetworkConfig,
+    pub radio: RadioConfig,
+    pub field: FieldConfig,
+    pub robot: RobotConfig,
+    pub opponent: OpponentConfig,
+    pub kick: KickConfig,
+    pub ball: BallConfig,
+    pub pass: PassConfig,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TeamColor {
+    Blue,
+    Yellow,
+}
+
+impl TeamColor {
+    pub fn other(self) -> Self {
+        match self {
+            TeamColor::Blue => TeamColor::Yellow,
+            TeamColor::Yellow => TeamColor::Blue,
+        }
+    }
+}
+
+/// Which half we defend.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SideChoice {
+    /// Our goal at −x.
+    Negative,
+    /// Our goal at +x.
+    Positive,
+    /// Follow the referee's `blue_team_on_positive_half`; −x until it has said.
+    Referee,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TeamConfig {
+    pub color: TeamColor,
+    pub side: SideChoice,
+}
+
+impl Default for TeamConfig {
+    fn default() -> Self {
+        Self { color: TeamColor::Blue, side: SideChoice::Referee }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct NetworkConfig {
+    pub interface: Ipv4Addr,
+    pub vision_group: Ipv4Addr,
+    pub vision_port: u16,
+    pub referee_group: Ipv4Addr,
+    pub referee_port: u16,
+    pub tracker_port: u16,
+    pub simulator_host: String,
+    pub grsim_command_port: u16,
+    pub grsim_status_port_blue: u16,
+    pub grsim_status_port_yellow: u16,
+    pub simulation_control_port: u16,
+    pub simulation_blue_port: u16,
+    pub simulation_yellow_port: u16,
+}
+
+impl Default for NetworkConfig {
+    fn default() -> Self {
+        Self {
+            interface: Ipv4Addr::UNSPECIFIED,
+            vision_group: Ipv4Addr::new(224, 5, 23, 2),
+            vision_port: 10006,
+            referee_group: Ipv4Addr::new(224, 5, 23, 1),
+            referee_port: 10003,
+            tracker_port: 10010,
+            simulator_host: "127.0.0.1".into(),
+            grsim_command_port: 20011,
+            grsim_status_port_blue: 30011,
+            grsim_status_port_yellow: 30012,
+            simulation_control_port: 10300,
+            simulation_blue_port: 10301,
+            simulation_yellow_port: 10302,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RadioBackend {
+    Grsim,
+    Simulation,
+    Serial,
+    None,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RadioConfig {
+    pub backend: RadioBackend,
+    pub rate_hz: f64,
+    pub serial_device: String,
+    pub serial_baud: u32,
+    pub vision_timeout: f64,
+}
+
+impl Default for RadioConfig {
+    fn default() -> Self {
+        Self {
+            backend: RadioBackend::Grsim,
+            rate_hz: 60.0,
+            serial_device: "/dev/ttyUSB0".into(),
+            serial_baud: 115200,
+            vision_timeout: 0.1,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Division {
+    A,
+    B,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FieldConfig {
+    pub division: Division,
+    pub use_geometry: bool,
+    pub length: f32,
+    pub width: f32,
+    pub goal_width: f32,
+    pub goal_depth: f32,
+    pub defense_depth: f32,
+    pub defense_width: f32,
+    pub boundary_width: f32,
+    pub penalty_mark_distance: f32,
+    pub center_circle_radius: f32,
+    pub max_robots: u32,
+}
+
+impl Default for FieldConfig {
+    fn default() -> Self {
+        Self {
+            division: Division::A,
+            use_geometry: true,
+            length: 12.0,
+            width: 9.0,
+            goal_width: 1.8,
+            goal_depth: 0.18,
+            defense_depth: 1.8,
+            defense_width: 3.6,
+            boundary_width: 0.3,
+            penalty_mark_distance: 8.0,
+            center_circle_radius: 0.5,
+            max_robots: 11,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RobotConfig {
+    pub vel_max: f32,
+    pub acc_max: f32,
+    pub vel_max_w: f32,
+    pub acc_max_w: f32,
+    pub radius: f32,
+    pub height: f32,
+    pub kicker_offset: f32,
+}
+
+impl Default for RobotConfig {
+    fn default() -> Self {
+        Self {
+            vel_max: 3.0,
+            acc_max: 4.5,
+            vel_max_w: 15.0,
+            acc_max_w: 15.0,
+            radius: 0.09,
+            height: 0.15,
+            kicker_offset: 0.073,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OpponentConfig {
+    pub vel_max: f32,
+    pub acc_max: f32,
+}
+
+impl Default for OpponentConfig {
+    fn default() -> Self {
+        Self { vel_max: 3.0, acc_max: 4.5 }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct KickConfig {
+    pub flat_max_speed: f32,
+    pub min_speed: f32,
+    pub chip_max_speed: f32,
+}
+
+impl Default for KickConfig {
+    fn default() -> Self {
+        Self { flat_max_speed: 6.5, min_speed: 0.5, chip_max_speed: 5.0 }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BallConfig {
+    pub acc_slide: f32,
+    pub acc_roll: f32,
+    pub k_switch: f32,
+    pub stop_speed: f32,
+    pub use_geometry_models: bool,
+    pub chip: ChipConfig,
+}
+
+impl Default for BallConfig {
+    fn default() -> Self {
+        Self {
+            acc_slide: 10.3,
+            acc_roll: 0.7,
+            k_switch: 0.714_285_7,
+            stop_speed: 0.01,
+            use_geometry_models: false,
+            chip: ChipConfig::default(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ChipConfig {
+    pub angle_deg: f32,
+    pub damping_z: f32,
+    pub damping_xy_first_hop: f32,
+    pub damping_xy_other_hops: f32,
+    pub min_hop_height: f32,
+    pub gravity: f32,
+}
+
+impl Default for ChipConfig {
+    fn default() -> Self {
+        Self {
+            angle_deg: 45.0,
+            damping_z: 0.42,
+            damping_xy_first_hop: 0.6,
+            damping_xy_other_hops: 0.96,
+            min_hop_height: 0.01,
+            gravity: 9.81,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SweepBackend {
+    Auto,
+    Cpu,
+    Gpu,
+    Reference,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum KickMode {
+    Flat,
+    Chip,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PassConfig {
+    pub backend: SweepBackend,
+    pub modes: Vec<KickMode>,
+    pub directions: u32,
+    pub speeds: u32,
+    pub dt: f32,
+    pub max_robots: u32,
+    pub margin: f32,
+    pub goalie_receives_in_defense_area: bool,
+}
+
+impl Default for PassConfig {
+    fn default() -> Self {
+        Self {
+            backend: SweepBackend::Auto,
+            modes: vec![KickMode::Flat, KickMode::Chip],
+            directions: 128,
+            speeds: 16,
+            dt: 1.0 / 60.0,
+            max_robots: 24,
+            margin: 0.1,
+            goalie_receives_in_defense_area: false,
+        }
+    }
+}
+
+/// A configuration error, naming where it comes from.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("cannot read config file {file}: {source}")]
+    Read { file: PathBuf, source: std::io::Error },
+    /// Syntax errors, unknown keys, wrong types: toml's message carries line, column and key.
+    #[error("in config file {file}: {message}")]
+    Parse { file: String, message: String },
+    /// A value out of its range.
+    #[error("in config file {file}{line}: key `{key}`: {message}", line = line.map(|l| format!(", line {l}")).unwrap_or_default())]
+    Invalid { file: String, line: Option<usize>, key: String, message: String },
+}
+
+/// One source of configuration text.
+struct Layer {
+    name: String,
+    text: String,
+}
+
+impl Config {
+    /// The built-in defaults only.
+    pub fn builtin() -> Result<Self, ConfigError> {
+        Self::load_layers(Vec::new())
+    }
+
+    /// The built-in defaults with the given files layered over them, in order.
+    pub fn load(files: &[PathBuf]) -> Result<Self, ConfigError> {
+        let mut layers = Vec::new();
+        for file in files {
+            let text = std::fs::read_to_string(file)
+                .map_err(|source| ConfigError::Read { file: file.clone(), source })?;
+            layers.push(Layer { name: file.display().to_string(), text });
+        }
+        Self::load_layers(layers)
+    }
+
+    /// Parses configuration text as if it were one file layered over the defaults (tests, scenes).
+    pub fn from_toml_str(name: &str, text: &str) -> Result<Self, ConfigError> {
+        Self::load_layers(vec![Layer { name: name.into(), text: text.into() }])
+    }
+
+    fn load_layers(extra: Vec<Layer>) -> Result<Self, ConfigError> {
+        let mut layers = vec![Layer { name: DEFAULT_NAME.into(), text: DEFAULT_TOML.into() }];
+        layers.extend(extra);
+        let mut merged = toml::Table::new();
+        for layer in &layers {
+            // Each layer alone must be a valid (partial) config: this is where unknown keys and
+            // wrong types are caught with the layer's own line numbers.
+            toml::from_str::<Config>(&layer.text).map_err(|e| ConfigError::Parse {
+                file: layer.name.clone(),
+                message: e.to_string(),
+            })?;
+            let table: toml::Table = toml::from_str(&layer.text).map_err(|e| {
+                ConfigError::Parse { file: layer.name.clone(), message: e.to_string() }
+            })?;
+            merge_tables(&mut merged, table);
+        }
+        let config: Config = merged.try_into().map_err(|e: toml::de::Error| {
+            ConfigError::Parse { file: "(merged layers)".into(), message: e.to_string() }
+        })?;
+        if let Some((key, message)) = config.validate().into_iter().next() {
+            let (file, line) = locate_key(&layers, &key);
+            return Err(ConfigError::Invalid { file, line, key, message });
+        }
+        Ok(config)
+    }
+
+    /// Range checks across the whole config: (dotted key, what is wrong) for each problem.
+    pub fn validate(&self) -> Vec<(String, String)> {
+        let mut errors = Vec::new();
+        let mut positive = |key: &str, v: f64| {
+            if !(v.is_finite() && v > 0.0) {
+                errors.push((key.to_string(), format!("must be a positive number, is {v}")));
+            }
+        };
+        positive("radio.rate_hz", self.radio.rate_hz);
+        positive("radio.vision_timeout", self.radio.vision_timeout);
+        let f = &self.field;
+        for (k, v) in [
+            ("field.length", f.length),
+            ("field.width", f.width),
+            ("field.goal_width", f.goal_width),
+            ("field.goal_depth", f.goal_depth),
+            ("field.defense_depth", f.defense_depth),
+            ("field.defense_width", f.defense_width),
+            ("field.penalty_mark_distance", f.penalty_mark_distance),
+            ("field.center_circle_radius", f.center_circle_radius),
+        ] {
+            positive(k, v as f64);
+        }
+        let r = &self.robot;
+        for (k, v) in [
+            ("robot.vel_max", r.vel_max),
+            ("robot.acc_max", r.acc_max),
+            ("robot.vel_max_w", r.vel_max_w),
+            ("robot.acc_max_w", r.acc_max_w),
+            ("robot.radius", r.radius),
+            ("robot.height", r.height),
+            ("robot.kicker_offset", r.kicker_offset),
+            ("opponent.vel_max", self.opponent.vel_max),
+            ("opponent.acc_max", self.opponent.acc_max),
+            ("kick.flat_max_speed", self.kick.flat_max_speed),
+            ("kick.min_speed", self.kick.min_speed),
+            ("kick.chip_max_speed", self.kick.chip_max_speed),
+            ("ball.acc_slide", self.ball.acc_slide),
+            ("ball.acc_roll", self.ball.acc_roll),
+            ("ball.stop_speed", self.ball.stop_speed),
+            ("ball.chip.gravity", self.ball.chip.gravity),
+            ("pass.dt", self.pass.dt),
+        ] {
+            positive(k, v as f64);
+        }
+        let mut check = |ok: bool, key: &str, message: String| {
+            if !ok {
+                errors.push((key.to_string(), message));
+            }
+        };
+        check(
+            f.boundary_width >= 0.0,
+            "field.boundary_width",
+            format!("must be >= 0, is {}", f.boundary_width),
+        );
+        check(
+            (1..=16).contains(&f.max_robots),
+            "field.max_robots",
+            format!("must be 1..=16, is {}", f.max_robots),
+        );
+        check(
+            self.kick.flat_max_speed <= 6.5,
+            "kick.flat_max_speed",
+            format!("the rules cap the ball at 6.5 m/s, is {}", self.kick.flat_max_speed),
+        );
+        check(
+            self.kick.min_speed <= self.kick.flat_max_speed
+                && self.kick.min_speed <= self.kick.chip_max_speed,
+            "kick.min_speed",
+            "must not exceed the flat and chip limits".into(),
+        );
+        let k = self.ball.k_switch;
+        check(k > 0.0 && k <= 1.0, "ball.k_switch", format!("must be in (0, 1], is {k}"));
+        let c = &self.ball.chip;
+        check(
+            c.angle_deg > 0.0 && c.angle_deg < 90.0,
+            "ball.chip.angle_deg",
+            format!("must be in (0, 90), is {}", c.angle_deg),
+        );
+        for (key, v) in [
+            ("ball.chip.damping_z", c.damping_z),
+            ("ball.chip.damping_xy_first_hop", c.damping_xy_first_hop),
+            ("ball.chip.damping_xy_other_hops", c.damping_xy_other_hops),
+        ] {
+            check((0.0..1.0).contains(&v), key, format!("must be in [0, 1), is {v}"));
+        }
+        check(
+            c.min_hop_height > 0.0,
+            "ball.chip.min_hop_height",
+            format!("must be > 0, is {}", c.min_hop_height),
+        );
+        let p = &self.pass;
+        check(!p.modes.is_empty(), "pass.modes", "needs at least one kick mode".into());
+        check(
+            (1..=1024).contains(&p.directions),
+            "pass.directions",
+            format!("must be 1..=1024, is {}", p.directions),
+        );
+        check((1..=256).contains(&p.speeds), "pass.speeds", format!("must be 1..=256, is {}", p.speeds));
+        check(
+            (1..=32).contains(&p.max_robots),
+            "pass.max_robots",
+            format!("must be 1..=32, is {}", p.max_robots),
+        );
+        check(p.margin >= 0.0, "pass.margin", format!("must be >= 0, is {}", p.margin));
+        errors
+    }
+}
+
+impl fmt::Display for Config {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match toml::to_string_pretty(self) {
+            Ok(s) => f.write_str(&s),
+            Err(_) => write!(f, "{self:?}"),
+        }
+    }
+}
+
+/// Deep merge: tables merge key by key, anything else in `over` replaces what `base` had.
+fn merge_tables(base: &mut toml::Table, over: toml::Table) {
+    for (key, value) in over {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
+    }
+}
+
+/// Finds which layer set a dotted key last and on which line, for error messages.
+fn locate_key(layers: &[Layer], key: &str) -> (String, Option<usize>) {
+    let (section, leaf) = key.rsplit_once('.').unwrap_or(("", key));
+    for layer in layers.iter().rev() {
+        if let Some(line) = find_key_line(&layer.text, section, leaf) {
+            return (layer.name.clone(), Some(line));
+        }
+    }
+    (layers.last().map(|l| l.name.clone()).unwrap_or_default(), None)
+}
+
+/// 1-based line of `leaf = …` inside `[section]` (plain tables only, which is what our files use).
+fn find_key_line(text: &str, section: &str, leaf: &str) -> Option<usize> {
+    let mut current = String::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if let Some(header) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+            current = header.trim().to_string();
+            continue;
+        }
+        if current == section {
+            if let Some((k, _)) = line.split_once('=') {
+                if k.trim() == leaf {
+                    return Some(i + 1);
+                }
+            }
+        }
+    }
+    None
+}
+
+/// Loads `files` over the defaults, or the defaults alone when none are given.
+pub fn load_or_default(files: &[PathBuf]) -> Result<Config, ConfigError> {
+    Config::load(files)
+}
+
+/// A path relative to the crate root (for tests and tools that ship files in the repo).
+pub fn repo_path(rel: impl AsRef<Path>) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_toml_equals_rust_defaults() {
+        let parsed: Config = toml::from_str(DEFAULT_TOML).expect("default.toml parses");
+        assert_eq!(parsed, Config::default());
+        assert_eq!(Config::builtin().unwrap(), Config::default());
+    }
+
+    /// Every key of the config appears in default.toml with a comment right above it (or above
+    /// the run of keys it belongs to).
+    #[test]
+    fn every_key_is_in_default_toml_and_documented() {
+        let defaults = toml::Value::try_from(Config::default()).unwrap();
+        let defaults = defaults.as_table().unwrap();
+        let text_table: toml::Table = toml::from_str(DEFAULT_TOML).unwrap();
+        fn keys(t: &toml::Table, prefix: &str, out: &mut Vec<String>) {
+            for (k, v) in t {
+                let full = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                match v {
+                    toml::Value::Table(sub) => keys(sub, &full, out),
+                    _ => out.push(full),
+                }
+            }
+        }
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        keys(defaults, "", &mut a);
+        keys(&text_table, "", &mut b);
+        a.sort();
+        b.sort();
+        assert_eq!(a, b, "default.toml must list exactly the config's keys");
+        // Documented: the nearest non-blank line above each key line is a comment or a key
+        // (a run of related keys shares one comment), and every run starts with a comment.
+        let lines: Vec<&str> = DEFAULT_TOML.lines().map(str::trim).collect();
+        for (i, line) in lines.iter().enumerate() {
+            let is_key = !line.starts_with('#') && !line.starts_with('[') && line.contains('=');
+            if !is_key {
+                continue;
+            }
+            let mut j = i;
+            loop {
+                assert!(j > 0, "key on line {} has no comment", i + 1);
+                j -= 1;
+                let above = lines[j];
+                if above.starts_with('#') {
+                    break;
+                }
+                assert!(
+                    !above.is_empty() && !above.starts_with('['),
+                    "key `{line}` (line {}) has no comment above it",
+                    i + 1
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_layer_changes_only_its_keys() {
+        let c = Config::from_toml_str("test.toml", "[network]\nvision_port = 10020\n").unwrap();
+        assert_eq!(c.network.vision_port, 10020);
+        assert_eq!(c.network.referee_port, 10003);
+        assert_eq!(c.robot, RobotConfig::default());
+    }
+
+    #[test]
+    fn shipped_profiles_load() {
+        for name in ["config/grsim.toml", "config/field.toml", "config/default.toml"] {
+            Config::load(&[repo_path(name)]).unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        let g = Config::load(&[repo_path("config/grsim.toml")]).unwrap();
+        assert_eq!(g.network.vision_port, 10020);
+        assert_eq!(g.radio.backend, RadioBackend::Grsim);
+    }
+
+    #[test]
+    fn unknown_key_names_file_key_and_line() {
+        let err = Config::from_toml_str("mine.toml", "[robot]\nvel_max = 2.0\nvel_maxx = 3.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("mine.toml"), "{err}");
+        assert!(err.contains("vel_maxx"), "{err}");
+        assert!(err.contains("line 3"), "{err}");
+    }
+
+    #[test]
+    fn wrong_type_names_file_key_and_line() {
+        let err = Config::from_toml_str("mine.toml", "\n[network]\nvision_port = \"ten\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("mine.toml") && err.contains("vision_port"), "{err}");
+        assert!(err.contains("line 3"), "{err}");
+    }
+
+    #[test]
+    fn out_of_range_names_file_key_and_line() {
+        let err = Config::from_toml_str("mine.toml", "[kick]\n\nflat_max_speed = 9.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("mine.toml"), "{err}");
+        assert!(err.contains("kick.flat_max_speed"), "{err}");
+        assert!(err.contains("line 3"), "{err}");
+        let err = Config::from_toml_str("x.toml", "[ball.chip]\ndamping_z = 1.5\n").unwrap_err();
+        assert!(err.to_string().contains("ball.chip.damping_z"), "{err}");
+    }
+
+    #[test]
+    fn missing_file_is_a_clear_error() {
+        let err = Config::load(&[PathBuf::from("/nonexistent/x.toml")]).unwrap_err();
+        assert!(err.to_string().contains("/nonexistent/x.toml"));
+    }
+}
