@@ -6,3 +6,5 @@
 pub mod proto;
 pub mod config;
 pub mod geometry;
+pub mod command;
+pub mod world;
