@@ -1,0 +1,3 @@
+//! Everything that knows about bytes and addresses.
+
+pub mod radio;
