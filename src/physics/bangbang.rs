@@ -1,0 +1,464 @@
+//! Time-optimal bang-bang robot motion.
+//!
+//! 1D: the minimal time from (x0, v0) to x1 at rest with |v| ≤ vmax, |a| ≤ amax, in closed form.
+//! 2D: Purwin & D'Andrea / Kalmár-Nagy: the axes get the limits scaled by cos α (x) and sin α (y),
+//! and α is chosen so that both axes finish together. Each axis is then an independent 1D
+//! problem. The resulting motion obeys |v| ≤ vmax and |a| ≤ amax (it is near-optimal, not the
+//! true optimum of the circle-constrained problem, which has no closed form).
+
+use super::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// Robot motion limits. `Default` = the values the team plans with.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotLimits {
+    /// Maximal translational speed (m/s).
+    pub vel_max: f32,
+    /// Maximal translational acceleration (m/s²).
+    pub acc_max: f32,
+    /// Maximal angular speed (rad/s).
+    pub vel_max_w: f32,
+    /// Maximal angular acceleration (rad/s²).
+    pub acc_max_w: f32,
+    /// Robot radius (m).
+    pub radius: f32,
+}
+
+impl Default for RobotLimits {
+    fn default() -> Self {
+        Self {
+            vel_max: 3.0,
+            acc_max: 4.5,
+            vel_max_w: 15.0,
+            acc_max_w: 15.0,
+            radius: 0.09,
+        }
+    }
+}
+
+impl RobotLimits {
+    /// Checks that every limit is finite and positive; the error names the bad field.
+    ///
+    /// The planners divide by the limits, so values from files must pass through here.
+    pub fn validate(&self) -> Result<(), String> {
+        let fields = [
+            ("vel_max", self.vel_max),
+            ("acc_max", self.acc_max),
+            ("vel_max_w", self.vel_max_w),
+            ("acc_max_w", self.acc_max_w),
+            ("radius", self.radius),
+        ];
+        for (name, v) in fields {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} = {v}: must be finite and > 0"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Time to cover `d ≥ 0` starting at speed `u ≥ 0` towards the target, where braking at once
+/// would not overshoot (u²/2a ≤ d): accelerate (or decelerate when u > vmax), cruise, brake.
+///
+/// Branch-light: the trapezoid formula with |vmax − u| covers both u ≤ vmax and u > vmax.
+#[inline(always)]
+fn time_forward(d: f32, u: f32, vmax: f32, amax: f32) -> f32 {
+    let peak2 = amax * d + 0.5 * u * u;
+    if peak2 <= vmax * vmax {
+        // Triangle: accelerate to the peak speed, brake.
+        (2.0 * peak2.sqrt() - u) / amax
+    } else {
+        let cruise = d - ((vmax * vmax - u * u).abs() + vmax * vmax) / (2.0 * amax);
+        ((vmax - u).abs() + vmax) / amax + cruise.max(0.0) / vmax
+    }
+}
+
+/// Minimal time from velocity `v0` to cover the signed distance `dx` and end at rest, with
+/// |v| ≤ `vmax`, |a| ≤ `amax` (both > 0).
+///
+/// Handles v0 > vmax (brake down first), moving away from the target, overshoot (brake, come
+/// back) and `dx = 0` with v0 ≠ 0. Closed form, no allocation: this is the inner loop of
+/// [`time_2d`].
+#[inline]
+pub fn time_1d(dx: f32, v0: f32, vmax: f32, amax: f32) -> f32 {
+    // Mirror so that the target lies ahead (d ≥ 0).
+    let (d, u) = if dx < 0.0 { (-dx, -v0) } else { (dx, v0) };
+    let brake = u * u / (2.0 * amax);
+    if u < 0.0 || brake > d {
+        // Moving away, or too fast to stop in time: brake to rest, then go rest to rest.
+        let rest = (d - u.signum() * brake).abs();
+        u.abs() / amax + time_forward(rest, 0.0, vmax, amax)
+    } else {
+        time_forward(d, u, vmax, amax)
+    }
+}
+
+/// The most constant-acceleration phases a [`Traj1d`] needs: brake, accelerate, cruise, brake.
+const MAX_PHASES: usize = 4;
+
+/// A time-optimal 1D trajectory: up to four constant-acceleration phases, then rest at the target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Traj1d {
+    n: usize,
+    /// End time of each phase (cumulative).
+    t_end: [f32; MAX_PHASES],
+    acc: [f32; MAX_PHASES],
+    /// Position and velocity at the start of each phase.
+    x_start: [f32; MAX_PHASES],
+    v_start: [f32; MAX_PHASES],
+    x1: f32,
+}
+
+/// Phases (duration, acceleration) being collected by [`Traj1d::plan`].
+struct Phases {
+    n: usize,
+    dur: [f32; MAX_PHASES],
+    acc: [f32; MAX_PHASES],
+}
+
+impl Phases {
+    fn push(&mut self, dur: f32, acc: f32) {
+        if dur > 0.0 && self.n < MAX_PHASES {
+            self.dur[self.n] = dur;
+            self.acc[self.n] = acc;
+            self.n += 1;
+        }
+    }
+
+    /// The phases of [`time_forward`]: `sign` = +1 for motion towards +x.
+    fn forward(&mut self, d: f32, u: f32, vmax: f32, amax: f32, sign: f32) {
+        let peak2 = amax * d + 0.5 * u * u;
+        if peak2 <= vmax * vmax {
+            let peak = peak2.sqrt();
+            self.push((peak - u) / amax, sign * amax);
+            self.push(peak / amax, -sign * amax);
+        } else {
+            let cruise = d - ((vmax * vmax - u * u).abs() + vmax * vmax) / (2.0 * amax);
+            let first = if u <= vmax { amax } else { -amax };
+            self.push((vmax - u).abs() / amax, sign * first);
+            self.push(cruise.max(0.0) / vmax, 0.0);
+            self.push(vmax / amax, -sign * amax);
+        }
+    }
+}
+
+impl Traj1d {
+    /// Plans the time-optimal motion from (x0, v0) to x1 at rest (same cases as [`time_1d`]).
+    pub fn plan(x0: f32, v0: f32, x1: f32, vmax: f32, amax: f32) -> Self {
+        let dx = x1 - x0;
+        let s = if dx < 0.0 { -1.0 } else { 1.0 };
+        let (d, u) = (s * dx, s * v0);
+        let mut ph = Phases {
+            n: 0,
+            dur: [0.0; MAX_PHASES],
+            acc: [0.0; MAX_PHASES],
+        };
+        if d > 0.0 || u != 0.0 {
+            let brake = u * u / (2.0 * amax);
+            if u < 0.0 || brake > d {
+                ph.push(u.abs() / amax, -u.signum() * s * amax);
+                let rest = d - u.signum() * brake;
+                ph.forward(rest.abs(), 0.0, vmax, amax, s * rest.signum());
+            } else {
+                ph.forward(d, u, vmax, amax, s);
+            }
+        }
+        let mut traj = Self {
+            n: ph.n,
+            t_end: [0.0; MAX_PHASES],
+            acc: [0.0; MAX_PHASES],
+            x_start: [x1; MAX_PHASES],
+            v_start: [0.0; MAX_PHASES],
+            x1,
+        };
+        let (mut t, mut x, mut v) = (0.0, x0, v0);
+        for i in 0..ph.n {
+            let (dt, a) = (ph.dur[i], ph.acc[i]);
+            traj.x_start[i] = x;
+            traj.v_start[i] = v;
+            traj.acc[i] = a;
+            t += dt;
+            traj.t_end[i] = t;
+            x += dt * (v + 0.5 * a * dt);
+            v += a * dt;
+        }
+        traj
+    }
+
+    /// Total duration (s).
+    pub fn duration(&self) -> f32 {
+        if self.n == 0 {
+            0.0
+        } else {
+            self.t_end[self.n - 1]
+        }
+    }
+
+    /// The phase at time `t` and the time since its start; `None` once the motion is over.
+    #[inline]
+    fn phase(&self, t: f32) -> Option<(usize, f32)> {
+        let i = (0..self.n).find(|&i| t < self.t_end[i])?;
+        let start = if i == 0 { 0.0 } else { self.t_end[i - 1] };
+        Some((i, (t - start).max(0.0)))
+    }
+
+    /// Position at time `t` (the target once the motion is over).
+    pub fn pos(&self, t: f32) -> f32 {
+        match self.phase(t.max(0.0)) {
+            Some((i, tau)) => self.x_start[i] + tau * (self.v_start[i] + 0.5 * self.acc[i] * tau),
+            None => self.x1,
+        }
+    }
+
+    /// Velocity at time `t` (0 once the motion is over).
+    pub fn vel(&self, t: f32) -> f32 {
+        match self.phase(t.max(0.0)) {
+            Some((i, tau)) => self.v_start[i] + self.acc[i] * tau,
+            None => 0.0,
+        }
+    }
+
+    /// Acceleration at time `t` (0 once the motion is over).
+    pub fn acc(&self, t: f32) -> f32 {
+        match self.phase(t.max(0.0)) {
+            Some((i, _)) => self.acc[i],
+            None => 0.0,
+        }
+    }
+}
+
+/// Stop the α search once the two axis times differ by less than this (s). The returned time
+/// then exceeds the α-model optimum by at most this much (and is never below it).
+const ALPHA_TOL: f32 = 1e-4;
+/// Safety cap on α iterations (bisection fallback converges well before).
+const ALPHA_MAX_ITER: usize = 40;
+
+/// The α split of [`time_2d`]: (cos α, sin α, time).
+///
+/// g(c) = Tx(c) − Ty(c) with c = cos α is non-increasing (shrinking an axis' limits never makes
+/// it faster), +∞ at c → 0 and −∞ at c → 1 unless an axis has nothing to do, so the crossing is
+/// bracketed. Seed: the direction of the displacement from the braking point (exact for a robot
+/// at rest); then a scale-invariant fixed-point step, then Illinois regula falsi with bisection
+/// as a safeguard. Working in c avoids sin/cos: s = sqrt(1 − c²).
+#[inline]
+fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32) -> (f32, f32, f32) {
+    let x_idle = d.x == 0.0 && v.x == 0.0;
+    let y_idle = d.y == 0.0 && v.y == 0.0;
+    if x_idle && y_idle {
+        return (
+            std::f32::consts::FRAC_1_SQRT_2,
+            std::f32::consts::FRAC_1_SQRT_2,
+            0.0,
+        );
+    }
+    if x_idle {
+        return (0.0, 1.0, time_1d(d.y, v.y, vmax, amax));
+    }
+    if y_idle {
+        return (1.0, 0.0, time_1d(d.x, v.x, vmax, amax));
+    }
+    let k = 0.5 / amax;
+    let e = Vec2::new(d.x - v.x * v.x.abs() * k, d.y - v.y * v.y.abs() * k);
+    let en = e.norm();
+    let mut c = if en > 0.0 { e.x.abs() / en } else { 0.5 };
+    c = c.clamp(1e-3, 1.0 - 1e-6);
+    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    let (mut g_lo, mut g_hi) = (f32::NAN, f32::NAN);
+    let mut last_side = 0i8;
+    let (mut best_t, mut best_c) = (f32::INFINITY, c);
+    for _ in 0..ALPHA_MAX_ITER {
+        let s = (1.0 - c * c).max(0.0).sqrt();
+        let tx = time_1d(d.x, v.x, vmax * c, amax * c);
+        let ty = time_1d(d.y, v.y, vmax * s, amax * s);
+        let t = tx.max(ty);
+        if t < best_t {
+            best_t = t;
+            best_c = c;
+        }
+        let g = tx - ty;
+        if g.abs() <= ALPHA_TOL {
+            break;
+        }
+        // Illinois: halve the stale end's value when the same end moves twice in a row.
+        if g > 0.0 {
+            lo = c;
+            g_lo = g;
+            if last_side > 0 {
+                g_hi *= 0.5;
+            }
+            last_side = 1;
+        } else {
+            hi = c;
+            g_hi = g;
+            if last_side < 0 {
+                g_lo *= 0.5;
+            }
+            last_side = -1;
+        }
+        if hi - lo < 1e-7 {
+            break;
+        }
+        let mut next = if g_lo.is_finite() && g_hi.is_finite() {
+            lo + g_lo * (hi - lo) / (g_lo - g_hi)
+        } else {
+            // One side unknown: rescale as if each time were inversely proportional to its share.
+            let (kx, ky) = (tx * c, ty * s);
+            kx / (kx * kx + ky * ky).sqrt()
+        };
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        c = next;
+    }
+    let s = (1.0 - best_c * best_c).max(0.0).sqrt();
+    (best_c, s, best_t)
+}
+
+/// Time for a robot at `p0` moving at `v0` to reach `p1` and stop there (α model, see the module
+/// doc). The hot function of the pass sweep: no allocation, a handful of 1D evaluations.
+///
+/// The result is an achievable time: it is at most 0.1 ms above the α model's optimum.
+#[inline]
+pub fn time_2d(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> f32 {
+    solve_alpha(p1 - p0, v0, vmax, amax).2
+}
+
+/// A cheap lower bound on [`time_2d`] for pruning: the larger of the 1D times along the line to
+/// the target and across it, each with the full limits.
+///
+/// Valid because the α model's motion obeys |v| ≤ vmax, |a| ≤ amax, so its projection onto any
+/// direction is a feasible 1D motion. Shrunk by 1e-5 (relative) against rounding so that it
+/// never exceeds [`time_2d`].
+#[inline]
+pub fn time_2d_lower_bound(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> f32 {
+    let d = p1 - p0;
+    let dist = d.norm();
+    let (v_along, v_across) = if dist > 0.0 {
+        let u = d / dist;
+        (v0.dot(&u), u.x * v0.y - u.y * v0.x)
+    } else {
+        (0.0, v0.norm())
+    };
+    let along = time_1d(dist, v_along, vmax, amax);
+    let across = time_1d(0.0, v_across, vmax, amax);
+    along.max(across) * (1.0 - 1e-5)
+}
+
+/// A 2D trajectory: two [`Traj1d`] with the α-split limits, finishing together.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Traj2d {
+    x: Traj1d,
+    y: Traj1d,
+    alpha: f32,
+    duration: f32,
+}
+
+impl Traj2d {
+    /// Plans the motion of [`time_2d`].
+    pub fn plan(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> Self {
+        let (c, s, _) = solve_alpha(p1 - p0, v0, vmax, amax);
+        let x = Traj1d::plan(p0.x, v0.x, p1.x, vmax * c, amax * c);
+        let y = Traj1d::plan(p0.y, v0.y, p1.y, vmax * s, amax * s);
+        Self {
+            x,
+            y,
+            alpha: s.atan2(c),
+            duration: x.duration().max(y.duration()),
+        }
+    }
+
+    /// Total duration (s): the later of the two axes.
+    pub fn duration(&self) -> f32 {
+        self.duration
+    }
+
+    /// Position at time `t`.
+    pub fn pos(&self, t: f32) -> Vec2 {
+        Vec2::new(self.x.pos(t), self.y.pos(t))
+    }
+
+    /// Velocity at time `t`.
+    pub fn vel(&self, t: f32) -> Vec2 {
+        Vec2::new(self.x.vel(t), self.y.vel(t))
+    }
+
+    /// Acceleration at time `t`.
+    pub fn acc(&self, t: f32) -> Vec2 {
+        Vec2::new(self.x.acc(t), self.y.acc(t))
+    }
+
+    /// The split angle: x gets cos α of the limits, y gets sin α.
+    pub fn alpha(&self) -> f32 {
+        self.alpha
+    }
+}
+
+/// Time to turn by `dtheta` (wrapped to [−π, π]) from angular speed `w0`, ending at rest.
+pub fn time_rotation(dtheta: f32, w0: f32, limits: &RobotLimits) -> f32 {
+    let tau = std::f32::consts::TAU;
+    let wrapped = dtheta - tau * (dtheta / tau).round();
+    time_1d(wrapped, w0, limits.vel_max_w, limits.acc_max_w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rest_to_rest_triangle_and_trapezoid() {
+        // Triangle: 2 sqrt(d/a).
+        assert!((time_1d(1.0, 0.0, 10.0, 4.0) - 1.0).abs() < 1e-6);
+        // Trapezoid: d/v + v/a.
+        assert!((time_1d(-6.0, 0.0, 3.0, 4.5) - (2.0 + 3.0 / 4.5)).abs() < 1e-5);
+    }
+
+    #[test]
+    fn special_cases() {
+        // At the target, moving: brake (v/a) and come back (2 sqrt(d/a), d = v²/2a).
+        let t = time_1d(0.0, 3.0, 3.0, 4.5);
+        let d: f32 = 9.0 / 9.0;
+        assert!((t - (3.0 / 4.5 + 2.0 * (d / 4.5).sqrt())).abs() < 1e-5);
+        assert_eq!(time_1d(0.0, 0.0, 3.0, 4.5), 0.0);
+        // Faster than vmax towards a far target: brake to vmax, cruise, brake.
+        let t = time_1d(10.0, 5.0, 3.0, 4.5);
+        assert!((t - (5.0 / 4.5 + (10.0 - 25.0 / 9.0) / 3.0)).abs() < 1e-5);
+        // Symmetry.
+        assert!((time_1d(-2.0, -1.0, 3.0, 4.5) - time_1d(2.0, 1.0, 3.0, 4.5)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn rotation_wraps() {
+        let l = RobotLimits::default();
+        let a = time_rotation(3.0 * std::f32::consts::PI / 2.0, 0.0, &l);
+        let b = time_rotation(-std::f32::consts::PI / 2.0, 0.0, &l);
+        assert!((a - b).abs() < 1e-5);
+    }
+
+    #[test]
+    fn traj_ends_at_target_at_rest() {
+        let cases = [
+            (0.0, 0.0, 2.0),
+            (0.0, 4.0, 0.5),
+            (1.0, -2.0, 3.0),
+            (0.0, 2.0, 0.0),
+            (0.0, 0.0, 0.0),
+        ];
+        for (x0, v0, x1) in cases {
+            let tr = Traj1d::plan(x0, v0, x1, 3.0, 4.5);
+            let t = tr.duration();
+            assert!((t - time_1d(x1 - x0, v0, 3.0, 4.5)).abs() < 1e-5);
+            assert!((tr.pos(t - 1e-6) - x1).abs() < 1e-4, "{x0} {v0} {x1}");
+            assert!(tr.vel(t - 1e-6).abs() < 1e-3);
+            assert_eq!(tr.pos(t + 1.0), x1);
+        }
+    }
+
+    #[test]
+    fn time_2d_axis_aligned_equals_1d() {
+        let t = time_2d(Vec2::zeros(), Vec2::zeros(), Vec2::new(3.0, 0.0), 3.0, 4.5);
+        assert!((t - time_1d(3.0, 0.0, 3.0, 4.5)).abs() < 1e-5);
+        let t = time_2d(Vec2::zeros(), Vec2::zeros(), Vec2::zeros(), 3.0, 4.5);
+        assert_eq!(t, 0.0);
+    }
+}
