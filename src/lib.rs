@@ -7,5 +7,6 @@ pub mod command;
 pub mod config;
 pub mod geometry;
 pub mod io;
+pub mod physics;
 pub mod proto;
 pub mod world;
