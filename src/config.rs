@@ -570,6 +570,49 @@ impl Config {
     }
 }
 
+impl Config {
+    /// The ball model of `[ball]` for the physics code.
+    pub fn ball_params(&self) -> crate::physics::BallParams {
+        let b = &self.ball;
+        let c = &b.chip;
+        crate::physics::BallParams {
+            acc_slide: b.acc_slide,
+            acc_roll: b.acc_roll,
+            k_switch: b.k_switch,
+            stop_speed: b.stop_speed,
+            chip: crate::physics::ChipParams {
+                angle_deg: c.angle_deg,
+                damping_z: c.damping_z,
+                damping_xy_first_hop: c.damping_xy_first_hop,
+                damping_xy_other_hops: c.damping_xy_other_hops,
+                min_hop_height: c.min_hop_height,
+                gravity: c.gravity,
+            },
+        }
+    }
+
+    /// Our robots' motion limits (`[robot]`).
+    pub fn robot_limits(&self) -> crate::physics::RobotLimits {
+        let r = &self.robot;
+        crate::physics::RobotLimits {
+            vel_max: r.vel_max,
+            acc_max: r.acc_max,
+            vel_max_w: r.vel_max_w,
+            acc_max_w: r.acc_max_w,
+            radius: r.radius,
+        }
+    }
+
+    /// The motion limits we assume for opponents (`[opponent]`, rotation and size as ours).
+    pub fn opponent_limits(&self) -> crate::physics::RobotLimits {
+        crate::physics::RobotLimits {
+            vel_max: self.opponent.vel_max,
+            acc_max: self.opponent.acc_max,
+            ..self.robot_limits()
+        }
+    }
+}
+
 impl fmt::Display for Config {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match toml::to_string_pretty(self) {

@@ -3,6 +3,7 @@
 //! The core (physics, world, pass, score, ai, sim) is sans-IO; `io` is the only module that
 //! touches bytes and sockets. See README.md and `../shared/design.md`.
 
+pub mod ai;
 pub mod command;
 pub mod config;
 pub mod geometry;

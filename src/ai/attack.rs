@@ -1,0 +1,191 @@
+//! The ball holder's choice: shoot, pass (the paper's best CACOP), or clear.
+
+use super::motion::dist_point_segment;
+use super::skills::best_shot;
+use crate::command::Kick;
+use crate::config::{Config, KickMode};
+use crate::geometry::Vec2;
+use crate::physics::StraightBall;
+use crate::world::{Ball, Robot, World};
+
+/// A kick along a direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PassKick {
+    /// Unit direction of the kick.
+    pub dir: Vec2,
+    pub kick: Kick,
+}
+
+/// What the leader does with the ball.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Decision {
+    /// Shoot at `point` on the goal line.
+    Shoot { point: Vec2, speed: f32 },
+    /// Pass to `receiver`, who meets the ball at `point`.
+    Pass {
+        receiver: u32,
+        point: Vec2,
+        kick: PassKick,
+    },
+    /// Nothing good: chip it away along `dir`.
+    Clear { dir: Vec2, speed: f32 },
+}
+
+/// A pass planner proposes the best pass from the ball for the leader, with a score that is
+/// comparable with [`shot_score`].
+pub trait PassPlanner {
+    fn best_pass(&mut self, world: &World, leader: u32, config: &Config)
+    -> Option<(Decision, f32)>;
+}
+
+/// How good a shot from `from` with this open angle is, on the planners' score scale.
+pub fn shot_score(world: &World, from: Vec2, open_angle: f32) -> f32 {
+    let dist = (world.field.their_goal() - from).norm();
+    open_angle * 8.0 - dist * 0.15
+}
+
+/// A shot at the best open point, if the goal is open enough to be worth it.
+pub fn shoot_decision(
+    world: &World,
+    from: Vec2,
+    shooter: u32,
+    config: &Config,
+) -> Option<Decision> {
+    let (point, angle) = best_shot(world, from, Some(shooter))?;
+    let _ = angle;
+    Some(Decision::Shoot {
+        point,
+        speed: config.kick.flat_max_speed,
+    })
+}
+
+/// The leader's decision: a clearly open shot wins, else the planner's pass when it beats the
+/// shot, else the shot when there is one, else a clearance forward.
+pub fn decide(
+    world: &World,
+    leader: &Robot,
+    ball: &Ball,
+    config: &Config,
+    planner: &mut dyn PassPlanner,
+) -> Decision {
+    let from = ball.pos;
+    let goal_dist = (world.field.their_goal() - from).norm();
+    let shot = best_shot(world, from, Some(leader.id));
+    if let Some((point, angle)) = shot
+        && ((goal_dist < 4.5 && angle > 0.08) || (goal_dist < 2.5 && angle > 0.04))
+    {
+        return Decision::Shoot {
+            point,
+            speed: config.kick.flat_max_speed,
+        };
+    }
+    let pass = planner.best_pass(world, leader.id, config);
+    let shot_value = shot
+        .map(|(_, a)| shot_score(world, from, a))
+        .filter(|_| goal_dist < 6.0);
+    match (pass, shot, shot_value) {
+        (Some((p, ps)), _, Some(ss)) if ps >= ss => p,
+        (Some((p, _)), _, None) => p,
+        (_, Some((point, _)), Some(_)) => Decision::Shoot {
+            point,
+            speed: config.kick.flat_max_speed,
+        },
+        _ => {
+            // Clear forward, away from the nearest opponent.
+            let nearest = world
+                .theirs
+                .iter()
+                .min_by(|a, b| (a.pos - from).norm().total_cmp(&(b.pos - from).norm()));
+            let side = match nearest {
+                Some(n) if n.pos.y > from.y => -1.0,
+                _ => 1.0,
+            };
+            let aim = Vec2::new(
+                world.field.half_length - 1.5,
+                side * world.field.half_width * 0.5,
+            );
+            Decision::Clear {
+                dir: (aim - from).normalize(),
+                speed: config.kick.chip_max_speed.min(4.0),
+            }
+        }
+    }
+}
+
+/// The flat kick speed that makes the ball arrive at distance `d` with about `arrive` m/s
+/// (bisection over the two-phase model), capped by the kick limit.
+pub fn pass_speed(config: &Config, d: f32, arrive: f32) -> f32 {
+    let params = config.ball_params();
+    let (mut lo, mut hi) = (config.kick.min_speed, config.kick.flat_max_speed);
+    let speed_at = |v0: f32| {
+        let b = StraightBall::kicked(&params, Vec2::zeros(), Vec2::new(v0, 0.0));
+        b.time_to_distance(d).map_or(0.0, |t| b.speed(t))
+    };
+    if speed_at(hi) < arrive {
+        return hi;
+    }
+    for _ in 0..24 {
+        let mid = 0.5 * (lo + hi);
+        if speed_at(mid) < arrive {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}
+
+/// A simple planner: a flat pass straight to a teammate's feet when no opponent is near the
+/// line. The feasible-set sweep (`pass::`) replaces it in the real team.
+#[derive(Default)]
+pub struct LinePassPlanner;
+
+impl PassPlanner for LinePassPlanner {
+    fn best_pass(
+        &mut self,
+        world: &World,
+        leader: u32,
+        config: &Config,
+    ) -> Option<(Decision, f32)> {
+        let from = world.ball?.pos;
+        let f = &world.field;
+        world
+            .ours
+            .iter()
+            .filter(|r| r.id != leader)
+            .filter(|r| !f.in_our_defense_area(r.pos, 0.2) && !f.in_their_defense_area(r.pos, 0.2))
+            .filter_map(|r| {
+                let d = (r.pos - from).norm();
+                if !(0.8..7.0).contains(&d) {
+                    return None;
+                }
+                let clear = world
+                    .theirs
+                    .iter()
+                    .all(|t| dist_point_segment(t.pos, from, r.pos) > 0.3 + 0.06 * d);
+                if !clear {
+                    return None;
+                }
+                let angle = best_shot(world, r.pos, Some(r.id)).map_or(0.0, |(_, a)| a);
+                let score = shot_score(world, r.pos, angle) + 0.1 * (r.pos.x - from.x);
+                let dir = (r.pos - from) / d;
+                let speed = pass_speed(config, d, 1.5);
+                let kick = PassKick {
+                    dir,
+                    kick: Kick {
+                        mode: KickMode::Flat,
+                        speed,
+                    },
+                };
+                Some((
+                    Decision::Pass {
+                        receiver: r.id,
+                        point: r.pos,
+                        kick,
+                    },
+                    score,
+                ))
+            })
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}

@@ -1,0 +1,774 @@
+//! The team: roles, plays and referee compliance on top of the skills.
+//!
+//! `Team::tick(&World, &Situation) -> Commands` is a plain function of its inputs and the
+//! team's own memory (roles last frame, the pass in flight, who may not touch the ball): the
+//! live loop, the embedded simulator, the trainer and the tests all drive the same code.
+
+pub mod attack;
+pub mod motion;
+pub mod roles;
+pub mod skills;
+
+use crate::command::{Commands, Kick, RobotCommand};
+use crate::config::{Config, KickMode};
+use crate::geometry::{Field, Vec2};
+use crate::world::{Ball, Robot, World};
+use attack::{Decision, PassPlanner};
+use motion::{MoveLimits, Obstacle};
+use roles::{RoleAssigner, Slot};
+use skills::{SkillContext, angle_of};
+
+/// What the rules allow now, from our point of view (built from the referee state).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Situation {
+    /// No robot may move.
+    Halt,
+    /// Robots slower than 1.5 m/s and 0.5 m away from the ball.
+    Stop,
+    /// A team is in timeout: stand still.
+    Timeout,
+    KickoffPrepare {
+        ours: bool,
+    },
+    /// NORMAL_START after a kickoff preparation, before the ball moved.
+    Kickoff {
+        ours: bool,
+    },
+    PenaltyPrepare {
+        ours: bool,
+    },
+    Penalty {
+        ours: bool,
+    },
+    /// A free kick, before the ball moved.
+    FreeKick {
+        ours: bool,
+    },
+    /// Ball placement to `target` (normalized frame).
+    Placement {
+        ours: bool,
+        target: Vec2,
+    },
+    /// The ball is in play.
+    Running,
+}
+
+/// The situation plus the referee facts every play needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Context {
+    pub situation: Situation,
+    /// Our goalkeeper's id (the referee's `TeamInfo.goalkeeper`).
+    pub goalie: u32,
+    /// How many robots we may have on the field (cards).
+    pub max_robots: usize,
+}
+
+/// Safety margins on top of the rules' numbers.
+const STOP_SPEED: f32 = 1.2;
+const STOP_DISTANCE: f32 = 0.5 + 0.2;
+const DEFENSE_CLEARANCE: f32 = 0.09 + 0.06;
+
+/// The pass the team is playing: the kicker's aim and the receiver's target.
+#[derive(Clone, Copy, Debug)]
+struct PassPlan {
+    kicker: u32,
+    receiver: u32,
+    point: Vec2,
+    dir: Vec2,
+    kick: Kick,
+    /// When the plan was made (s, world time); plans expire.
+    since: f64,
+    kicked: bool,
+}
+
+/// Our team's AI.
+pub struct Team {
+    config: std::sync::Arc<Config>,
+    assigner: RoleAssigner,
+    planner: Box<dyn PassPlanner + Send>,
+    pass: Option<PassPlan>,
+    /// Who kicked a set piece and may not touch the ball again before another robot has.
+    no_touch: Option<u32>,
+    last_situation: Option<Situation>,
+    /// Ball position when the current set piece started (to notice it moved).
+    set_piece_ball: Option<Vec2>,
+}
+
+impl Team {
+    pub fn new(config: &Config) -> Self {
+        Self::with_planner(config, Box::new(attack::LinePassPlanner::default()))
+    }
+
+    /// With a given pass planner (the feasible-set sweep, or the simple line check).
+    pub fn with_planner(config: &Config, planner: Box<dyn PassPlanner + Send>) -> Self {
+        Self {
+            config: std::sync::Arc::new(config.clone()),
+            assigner: RoleAssigner::new(0.4),
+            planner,
+            pass: None,
+            no_touch: None,
+            last_situation: None,
+            set_piece_ball: None,
+        }
+    }
+
+    fn skill_context<'a>(
+        c: &'a Config,
+        field: &'a Field,
+        situation: Situation,
+    ) -> SkillContext<'a> {
+        let vel_max = match situation {
+            Situation::Stop | Situation::Placement { .. } => STOP_SPEED.min(c.robot.vel_max),
+            _ => c.robot.vel_max,
+        };
+        SkillContext {
+            config: c,
+            field,
+            ball_params: c.ball_params(),
+            limits: MoveLimits {
+                vel_max,
+                acc_max: c.robot.acc_max,
+                clearance: c.robot.radius + 0.03,
+                period: 1.0 / c.radio.rate_hz as f32,
+            },
+            period: 1.0 / c.radio.rate_hz as f32,
+        }
+    }
+
+    /// One decision for every robot of ours.
+    pub fn tick(&mut self, world: &World, ctx: &Context) -> Commands {
+        if matches!(ctx.situation, Situation::Halt | Situation::Timeout) {
+            self.pass = None;
+            return Commands::stop_all(world.ours.iter().map(|r| r.id));
+        }
+        if self.last_situation != Some(ctx.situation) {
+            if matches!(ctx.situation, Situation::Stop | Situation::Halt) {
+                self.pass = None;
+            }
+            if !matches!(ctx.situation, Situation::Running) {
+                self.set_piece_ball = world.ball.map(|b| b.pos);
+            }
+            self.last_situation = Some(ctx.situation);
+        }
+        self.update_no_touch(world);
+        let field = world.field;
+        let config = self.config.clone();
+        let skill = Self::skill_context(&config, &field, ctx.situation);
+        let goalie_id = world
+            .ours
+            .iter()
+            .find(|r| r.id == ctx.goalie)
+            .map(|r| r.id)
+            .or_else(|| world.ours.first().map(|r| r.id));
+        // Cards: the robots beyond what we may field park at the side (highest ids first).
+        let mut field_robots: Vec<&Robot> = world
+            .ours
+            .iter()
+            .filter(|r| Some(r.id) != goalie_id)
+            .collect();
+        let allowed_field = ctx
+            .max_robots
+            .saturating_sub(usize::from(goalie_id.is_some()));
+        let mut parked: Vec<&Robot> = Vec::new();
+        while field_robots.len() > allowed_field {
+            if let Some(r) = field_robots.pop() {
+                parked.push(r);
+            }
+        }
+        let mut out = Vec::with_capacity(world.ours.len());
+        for (i, r) in parked.iter().enumerate() {
+            let spot = Vec2::new(-0.3 - 0.3 * i as f32, -field.half_width - 0.15);
+            let obs = self.obstacles(world, r.id, ctx, false);
+            out.push(skills::go_to(&skill, r, spot, 0.0, &obs, &skill.limits));
+        }
+        if let Some(g) = goalie_id.and_then(|id| world.our_robot(id)) {
+            out.push(self.goalie(world, g, ctx, &skill));
+        }
+        out.extend(self.field_players(world, &field_robots, ctx, &skill));
+        Commands { robots: out }
+    }
+
+    /// Clears the double-touch ban once another robot has touched the ball.
+    fn update_no_touch(&mut self, world: &World) {
+        let (Some(kicker), Some(ball)) = (self.no_touch, world.ball) else {
+            return;
+        };
+        let touched_by_other = world
+            .ours
+            .iter()
+            .chain(&world.theirs)
+            .filter(|r| {
+                r.id != kicker || world.theirs.iter().any(|t| t.id == r.id && t.pos == r.pos)
+            })
+            .any(|r| (r.pos - ball.pos).norm() < 0.09 + skills::BALL_RADIUS + 0.015);
+        if touched_by_other {
+            self.no_touch = None;
+        }
+    }
+
+    /// The obstacles robot `id` must avoid in this situation.
+    fn obstacles(&self, world: &World, id: u32, ctx: &Context, is_goalie: bool) -> Vec<Obstacle> {
+        let f = &world.field;
+        let mut obs: Vec<Obstacle> = world
+            .ours
+            .iter()
+            .filter(|r| r.id != id)
+            .chain(world.theirs.iter())
+            .map(|r| Obstacle::Circle {
+                center: r.pos + r.vel * 0.1,
+                radius: 0.18,
+            })
+            .collect();
+        let their_area = Obstacle::Rect {
+            min: Vec2::new(
+                f.half_length - f.defense_depth - DEFENSE_CLEARANCE,
+                -f.defense_width / 2.0 - DEFENSE_CLEARANCE,
+            ),
+            max: Vec2::new(
+                f.half_length + 1.0,
+                f.defense_width / 2.0 + DEFENSE_CLEARANCE,
+            ),
+        };
+        obs.push(their_area);
+        if !is_goalie {
+            obs.push(Obstacle::Rect {
+                min: Vec2::new(
+                    -f.half_length - 1.0,
+                    -f.defense_width / 2.0 - DEFENSE_CLEARANCE,
+                ),
+                max: Vec2::new(
+                    -f.half_length + f.defense_depth + DEFENSE_CLEARANCE,
+                    f.defense_width / 2.0 + DEFENSE_CLEARANCE,
+                ),
+            });
+        }
+        if let Some(ball) = world.ball {
+            match ctx.situation {
+                Situation::Stop
+                | Situation::KickoffPrepare { ours: false }
+                | Situation::Kickoff { ours: false }
+                | Situation::FreeKick { ours: false }
+                | Situation::PenaltyPrepare { .. }
+                | Situation::Penalty { .. } => {
+                    obs.push(Obstacle::Circle {
+                        center: ball.pos,
+                        radius: STOP_DISTANCE - 0.09,
+                    });
+                }
+                Situation::Placement {
+                    ours: false,
+                    target,
+                } => {
+                    obs.push(Obstacle::Capsule {
+                        a: ball.pos,
+                        b: target,
+                        radius: STOP_DISTANCE - 0.09,
+                    });
+                }
+                _ => {}
+            }
+        }
+        obs
+    }
+
+    fn goalie(
+        &mut self,
+        world: &World,
+        g: &Robot,
+        ctx: &Context,
+        skill: &SkillContext,
+    ) -> RobotCommand {
+        let obs: Vec<Obstacle> = self
+            .obstacles(world, g.id, ctx, true)
+            .into_iter()
+            .filter(|o| {
+                !matches!(o, Obstacle::Circle { .. }) || matches!(ctx.situation, Situation::Stop)
+            })
+            .collect();
+        let ball = world.ball.as_ref();
+        match ctx.situation {
+            // Only in play may the keeper go for the ball.
+            Situation::Running => skills::goalie(skill, g, ball, &obs, &skill.limits),
+            Situation::PenaltyPrepare { ours: false } | Situation::Penalty { ours: false } => {
+                // On the goal line until the kick.
+                let y = ball.map_or(0.0, |b| (b.pos.y * 0.2).clamp(-0.3, 0.3));
+                let target = Vec2::new(-world.field.half_length + 0.09, y);
+                let mut cmd = skills::go_to(skill, g, target, 0.0, &[], &skill.limits);
+                if matches!(ctx.situation, Situation::Penalty { .. })
+                    && let Some(b) = ball
+                    && b.vel.x < -0.3
+                {
+                    cmd = skills::goalie(skill, g, ball, &[], &skill.limits);
+                }
+                cmd
+            }
+            _ => {
+                // Stay home, on the line to the ball, without touching it.
+                let mut cmd = skills::goalie(skill, g, None, &obs, &skill.limits);
+                if let Some(b) = ball {
+                    let goal = world.field.our_goal();
+                    let d = (b.pos - goal).normalize() * 0.25;
+                    let target = Vec2::new(goal.x + d.x.max(0.12), d.y.clamp(-0.7, 0.7));
+                    cmd = skills::go_to(
+                        skill,
+                        g,
+                        target,
+                        angle_of(b.pos - g.pos),
+                        &obs,
+                        &skill.limits,
+                    );
+                }
+                cmd
+            }
+        }
+    }
+
+    fn field_players(
+        &mut self,
+        world: &World,
+        robots: &[&Robot],
+        ctx: &Context,
+        skill: &SkillContext,
+    ) -> Vec<RobotCommand> {
+        if robots.is_empty() {
+            return Vec::new();
+        }
+        let f = world.field;
+        let ball = world.ball;
+        let ball_pos = ball.map_or(Vec2::zeros(), |b| b.pos);
+        // Who plays the ball in this situation (if anyone may).
+        let active = match ctx.situation {
+            Situation::Running
+            | Situation::Kickoff { ours: true }
+            | Situation::KickoffPrepare { ours: true }
+            | Situation::FreeKick { ours: true }
+            | Situation::PenaltyPrepare { ours: true }
+            | Situation::Penalty { ours: true }
+            | Situation::Placement { ours: true, .. } => ball.is_some(),
+            _ => false,
+        };
+        let mut commands = Vec::with_capacity(robots.len());
+        let mut rest: Vec<&Robot> = robots.to_vec();
+        if active && let Some(ball) = ball {
+            let leader = self.pick_leader(world, &rest, ctx, skill, &ball);
+            if let Some(leader) = leader {
+                rest.retain(|r| r.id != leader.id);
+                let receiver = self
+                    .pass
+                    .filter(|p| p.kicker == leader.id || p.kicked)
+                    .map(|p| p.receiver);
+                commands.push(self.lead(world, leader, ctx, skill, &ball));
+                // The planned receiver waits at the pass point.
+                if let Some(rid) = receiver
+                    && let Some(r) = rest.iter().find(|r| r.id == rid).copied()
+                    && let Some(plan) = self.pass
+                {
+                    rest.retain(|x| x.id != rid);
+                    let obs = self.obstacles(world, r.id, ctx, false);
+                    let cmd = if plan.kicked && ball.vel.norm() > 0.3 {
+                        skills::receive(skill, r, &ball, &obs, &skill.limits)
+                    } else {
+                        let face = angle_of(ball.pos - plan.point);
+                        let goal = plan.point - plan.dir * skill.touch_distance();
+                        skills::go_to(
+                            skill,
+                            r,
+                            goal,
+                            face + std::f32::consts::PI * 0.0,
+                            &obs,
+                            &skill.limits,
+                        )
+                    };
+                    commands.push(cmd);
+                }
+            }
+        }
+        // Everyone else takes a position: defenders, markers, supporters.
+        let slots = self.position_slots(world, ctx, rest.len(), ball_pos);
+        let robot_list: Vec<(u32, Vec2)> = rest.iter().map(|r| (r.id, r.pos)).collect();
+        let limits = skill.limits;
+        let assigned = self.assigner.assign(&robot_list, &slots, |j, t| {
+            crate::physics::time_2d(rest[j].pos, rest[j].vel, t, limits.vel_max, limits.acc_max)
+        });
+        for (name, id) in assigned {
+            let Some(r) = rest.iter().find(|r| r.id == id) else {
+                continue;
+            };
+            let target = slots
+                .iter()
+                .find(|s| s.name == name)
+                .map_or(r.pos, |s| s.target);
+            let obs = self.obstacles(world, r.id, ctx, false);
+            let target = clamp_to_situation(target, &f, ctx, ball_pos);
+            commands.push(skills::go_to(
+                skill,
+                r,
+                target,
+                angle_of(ball_pos - r.pos),
+                &obs,
+                &skill.limits,
+            ));
+        }
+        // Robots without a slot stand still (more robots than slots cannot happen; be safe).
+        for r in &rest {
+            if !commands.iter().any(|c| c.id == r.id) {
+                commands.push(RobotCommand::stop(r.id));
+            }
+        }
+        commands
+    }
+
+    /// The robot that plays the ball: the pass receiver once the ball is on its way, else the
+    /// one that reaches the ball first (never the set-piece kicker under the double-touch ban).
+    fn pick_leader<'a>(
+        &mut self,
+        world: &World,
+        robots: &[&'a Robot],
+        ctx: &Context,
+        skill: &SkillContext,
+        ball: &Ball,
+    ) -> Option<&'a Robot> {
+        let _ = ctx;
+        if let Some(plan) = self.pass {
+            let expired = world.time - plan.since > if plan.kicked { 4.0 } else { 3.0 };
+            if expired {
+                self.pass = None;
+            } else if plan.kicked {
+                // The ball is travelling: the receiver becomes the leader once it is close.
+                if let Some(r) = robots.iter().find(|r| r.id == plan.receiver)
+                    && ((r.pos - ball.pos).norm() < 0.5 || ball.vel.norm() < 0.3)
+                {
+                    self.pass = None;
+                    return Some(*r);
+                }
+            }
+        }
+        let candidates = robots.iter().filter(|r| Some(r.id) != self.no_touch);
+        let current = self.pass.filter(|p| !p.kicked).map(|p| p.kicker);
+        candidates
+            .map(|r| {
+                let t = if ball.vel.norm() > 0.3 {
+                    skills::interception(skill, r, ball).map_or(1e3, |(_, t)| t)
+                } else {
+                    crate::physics::time_2d(
+                        r.pos,
+                        r.vel,
+                        ball.pos,
+                        skill.limits.vel_max,
+                        skill.limits.acc_max,
+                    )
+                };
+                let bonus = if Some(r.id) == current { 0.3 } else { 0.0 };
+                (*r, t - bonus)
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(r, _)| r)
+    }
+
+    /// The leader's command: set-piece kicks, placement, passes and shots.
+    fn lead(
+        &mut self,
+        world: &World,
+        leader: &Robot,
+        ctx: &Context,
+        skill: &SkillContext,
+        ball: &Ball,
+    ) -> RobotCommand {
+        let obs = self.obstacles(world, leader.id, ctx, false);
+        let obs_no_ball: Vec<Obstacle> = obs
+            .iter()
+            .filter(|o| !matches!(o, Obstacle::Circle { center, .. } if (*center - ball.pos).norm() < 1e-3))
+            .copied()
+            .collect();
+        match ctx.situation {
+            Situation::Placement { target, .. } => {
+                return self.place_ball(leader, ball, target, skill, &obs_no_ball);
+            }
+            Situation::KickoffPrepare { .. } | Situation::PenaltyPrepare { .. } => {
+                // Wait behind the ball, facing the opponent goal, without touching it.
+                let spot = ball.pos - Vec2::new(0.25, 0.0);
+                let mut no_ball = obs_no_ball.clone();
+                no_ball.push(Obstacle::Circle {
+                    center: ball.pos,
+                    radius: 0.12,
+                });
+                return skills::go_to(skill, leader, spot, 0.0, &no_ball, &skill.limits);
+            }
+            _ => {}
+        }
+        // A moving ball (not our own kick leaving): go and meet it first.
+        let just_kicked = self.pass.is_some_and(|p| p.kicked && p.kicker == leader.id);
+        if ball.vel.norm() > 0.6 && !just_kicked {
+            return skills::receive(skill, leader, ball, &obs_no_ball, &skill.limits);
+        }
+        let set_piece = matches!(
+            ctx.situation,
+            Situation::Kickoff { .. } | Situation::FreeKick { .. } | Situation::Penalty { .. }
+        );
+        let decision = if matches!(ctx.situation, Situation::Penalty { .. }) {
+            attack::shoot_decision(world, ball.pos, leader.id, &self.config).unwrap_or(
+                Decision::Shoot {
+                    point: world.field.their_goal(),
+                    speed: self.config.kick.flat_max_speed,
+                },
+            )
+        } else {
+            self.decide(world, leader, ball, skill)
+        };
+        let (dir, kick) = match decision {
+            Decision::Shoot { point, speed } => (
+                point - ball.pos,
+                Kick {
+                    mode: KickMode::Flat,
+                    speed,
+                },
+            ),
+            Decision::Pass {
+                receiver,
+                point,
+                kick,
+            } => {
+                let dir = kick.dir;
+                let plan = self.pass.get_or_insert(PassPlan {
+                    kicker: leader.id,
+                    receiver,
+                    point,
+                    dir,
+                    kick: kick.kick,
+                    since: world.time,
+                    kicked: false,
+                });
+                plan.point = point;
+                plan.dir = dir;
+                plan.kick = kick.kick;
+                plan.receiver = receiver;
+                (dir, kick.kick)
+            }
+            Decision::Clear { dir, speed } => (
+                dir,
+                Kick {
+                    mode: KickMode::Chip,
+                    speed,
+                },
+            ),
+        };
+        let cmd = skills::kick_ball(
+            skill,
+            leader,
+            ball,
+            dir,
+            Some(kick),
+            &obs_no_ball,
+            &skill.limits,
+        );
+        if cmd.kick.is_some() {
+            if let Some(p) = self.pass.as_mut() {
+                p.kicked = true;
+                p.since = world.time;
+            }
+            if set_piece {
+                self.no_touch = Some(leader.id);
+            }
+        }
+        cmd
+    }
+
+    fn decide(
+        &mut self,
+        world: &World,
+        leader: &Robot,
+        ball: &Ball,
+        skill: &SkillContext,
+    ) -> Decision {
+        // Keep an unkicked plan for a while, so the receiver can get there.
+        if let Some(p) = self.pass
+            && !p.kicked
+            && p.kicker == leader.id
+            && world.time - p.since < 1.5
+        {
+            return Decision::Pass {
+                receiver: p.receiver,
+                point: p.point,
+                kick: attack::PassKick {
+                    dir: p.dir,
+                    kick: p.kick,
+                },
+            };
+        }
+        self.pass = None;
+        let _ = skill;
+        attack::decide(world, leader, ball, &self.config, self.planner.as_mut())
+    }
+
+    /// Ball placement: push the ball with the dribbler to the target, then back off.
+    fn place_ball(
+        &mut self,
+        r: &Robot,
+        ball: &Ball,
+        target: Vec2,
+        skill: &SkillContext,
+        obs: &[Obstacle],
+    ) -> RobotCommand {
+        let to_target = target - ball.pos;
+        if to_target.norm() < 0.08 && ball.vel.norm() < 0.2 {
+            // Done: step back out of the 0.05 m zone (further, to make room for a force start).
+            let away = r.pos - ball.pos;
+            let dir = if away.norm() > 1e-3 {
+                away.normalize()
+            } else {
+                Vec2::new(-1.0, 0.0)
+            };
+            let spot = ball.pos + dir * 0.6;
+            let mut o = obs.to_vec();
+            o.push(Obstacle::Circle {
+                center: ball.pos,
+                radius: 0.1,
+            });
+            return skills::go_to(
+                skill,
+                r,
+                spot,
+                angle_of(ball.pos - r.pos),
+                &o,
+                &skill.limits,
+            );
+        }
+        let mut cmd = skills::kick_ball(skill, r, ball, to_target, None, obs, &skill.limits);
+        // Slow down near the target so the ball stops on it.
+        let near = to_target.norm();
+        let speed_cap = (0.2 + near).min(0.8);
+        cmd.vel = motion::cap(cmd.vel, speed_cap.max(0.15));
+        cmd
+    }
+
+    /// Positions for the robots that do not play the ball, best first.
+    fn position_slots(&self, world: &World, ctx: &Context, n: usize, ball: Vec2) -> Vec<Slot> {
+        let f = &world.field;
+        let mut slots = Vec::new();
+        let mut push = |name: String, target: Vec2| slots.push(Slot { name, target });
+        match ctx.situation {
+            Situation::KickoffPrepare { .. } | Situation::Kickoff { .. } => {
+                let spots = [
+                    (-0.9, 0.0),
+                    (-1.2, 1.5),
+                    (-1.2, -1.5),
+                    (-2.5, 0.6),
+                    (-2.5, -0.6),
+                    (-0.3, 2.5),
+                    (-0.3, -2.5),
+                    (-3.5, 1.5),
+                    (-3.5, -1.5),
+                    (-2.0, 3.0),
+                ];
+                for (i, (x, y)) in spots.iter().enumerate() {
+                    push(format!("kickoff{i}"), Vec2::new(*x, *y));
+                }
+            }
+            Situation::PenaltyPrepare { ours } | Situation::Penalty { ours } => {
+                // Everyone else 1 m behind the penalty mark line (towards the kicker's own half).
+                let (line_x, sign) = if ours {
+                    (f.their_penalty_mark().x - 1.0 - 0.3, -1.0)
+                } else {
+                    (f.our_penalty_mark().x + 1.0 + 0.3, 1.0)
+                };
+                for i in 0..n.max(1) {
+                    let row = (i / 5) as f32;
+                    let col = (i % 5) as f32 - 2.0;
+                    push(
+                        format!("penalty{i}"),
+                        Vec2::new(line_x + sign * 0.4 * row, col * 0.6),
+                    );
+                }
+            }
+            _ => {
+                let danger = ball.x < 1.0;
+                push(
+                    "defender0".into(),
+                    skills::defender_spot(f, ball, 0.25, -0.2),
+                );
+                push(
+                    "defender1".into(),
+                    skills::defender_spot(f, ball, 0.25, 0.2),
+                );
+                if danger {
+                    // Mark the opponents nearest our goal, between them and the ball.
+                    let mut threats: Vec<&Robot> = world
+                        .theirs
+                        .iter()
+                        .filter(|t| (t.pos - ball).norm() > 0.6 && t.pos.x < 2.0)
+                        .collect();
+                    threats.sort_by(|a, b| {
+                        (a.pos - f.our_goal())
+                            .norm()
+                            .total_cmp(&(b.pos - f.our_goal()).norm())
+                    });
+                    for (i, t) in threats.iter().take(2).enumerate() {
+                        let d = ball - t.pos;
+                        let spot = t.pos + d.normalize() * 0.35;
+                        push(format!("marker{i}"), spot);
+                    }
+                }
+                // Supporters: spread over the opponent half, ahead of the ball.
+                let base_x = (ball.x + 1.5).clamp(-1.0, f.half_length - f.defense_depth - 0.6);
+                let spots = [
+                    (base_x + 0.8, 1.8),
+                    (base_x + 0.8, -1.8),
+                    (base_x - 0.8, 2.8),
+                    (base_x - 0.8, -2.8),
+                    (base_x + 1.5, 0.2),
+                    (base_x - 1.8, 0.9),
+                    (base_x - 1.8, -0.9),
+                    (base_x - 3.0, 0.0),
+                    (base_x - 3.0, 2.5),
+                    (base_x - 3.0, -2.5),
+                ];
+                for (i, &(x, y)) in spots.iter().enumerate() {
+                    let (x, y): (f32, f32) = (x, y);
+                    let p = Vec2::new(
+                        x.clamp(
+                            -f.half_length + f.defense_depth + 0.4,
+                            f.half_length - f.defense_depth - 0.4,
+                        ),
+                        y.clamp(-f.half_width + 0.3, f.half_width - 0.3),
+                    );
+                    push(format!("support{i}"), p);
+                }
+            }
+        }
+        slots.truncate(n);
+        slots
+    }
+}
+
+/// Moves a position target so it obeys the situation's placement rules.
+fn clamp_to_situation(mut t: Vec2, f: &Field, ctx: &Context, ball: Vec2) -> Vec2 {
+    match ctx.situation {
+        Situation::KickoffPrepare { .. } | Situation::Kickoff { .. } => {
+            // Own half, outside the centre circle.
+            t.x = t.x.min(-0.15);
+            if t.norm() < f.center_circle_radius + 0.25 {
+                t = t.normalize() * (f.center_circle_radius + 0.25);
+                t.x = t.x.min(-0.15);
+            }
+        }
+        Situation::Stop | Situation::FreeKick { ours: false } => {
+            let d = t - ball;
+            if d.norm() < STOP_DISTANCE + 0.1 {
+                let dir = if d.norm() > 1e-3 {
+                    d.normalize()
+                } else {
+                    (f.our_goal() - ball).normalize()
+                };
+                t = ball + dir * (STOP_DISTANCE + 0.1);
+            }
+        }
+        _ => {}
+    }
+    t
+}
+
+/// The kick that a `Decision::Pass` carries.
+pub use attack::PassKick;
+
+#[cfg(test)]
+mod tests;

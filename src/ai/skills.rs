@@ -1,0 +1,382 @@
+//! Skills: what one robot does for one frame, as a pure function of the world.
+//!
+//! Each skill returns a `RobotCommand`. State that must outlive a frame (who kicked last, the
+//! pass in flight) lives in the team (`ai::Team`), not here, so a skill can be tested alone.
+
+use super::motion::{MoveLimits, Obstacle, move_to, turn_to};
+use crate::command::{Kick, RobotCommand};
+use crate::config::{Config, KickMode};
+use crate::geometry::{Field, Vec2};
+use crate::physics::{
+    BallParams, BallSample, FieldBounds, StraightBall, intercept, sample_straight,
+};
+use crate::world::{Ball, Robot, World};
+
+/// Ball radius (m): the rules' 43 mm ball.
+pub const BALL_RADIUS: f32 = 0.0215;
+
+/// Everything a skill needs besides the world.
+pub struct SkillContext<'a> {
+    pub config: &'a Config,
+    pub field: &'a Field,
+    pub ball_params: BallParams,
+    pub limits: MoveLimits,
+    /// Control period (s).
+    pub period: f32,
+}
+
+impl SkillContext<'_> {
+    /// Distance from a robot's centre to the ball's centre when the ball touches the kicker.
+    pub fn touch_distance(&self) -> f32 {
+        self.config.robot.kicker_offset + BALL_RADIUS
+    }
+}
+
+/// Drives to `goal` facing `face` (an angle), around `obstacles`.
+pub fn go_to(
+    ctx: &SkillContext,
+    robot: &Robot,
+    goal: Vec2,
+    face: f32,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+) -> RobotCommand {
+    let vel = move_to(robot.pos, robot.vel, goal, obstacles, ctx.field, limits);
+    RobotCommand {
+        id: robot.id,
+        vel,
+        angular: turn_to(
+            robot.orientation,
+            robot.angular_vel,
+            face,
+            ctx.config.robot.vel_max_w,
+            ctx.config.robot.acc_max_w,
+            ctx.period,
+        ),
+        kick: None,
+        dribbler: 0.0,
+    }
+}
+
+/// Angle of a direction vector.
+pub fn angle_of(v: Vec2) -> f32 {
+    v.y.atan2(v.x)
+}
+
+/// Wraps an angle to (−π, π].
+pub fn wrap(a: f32) -> f32 {
+    let tau = std::f32::consts::TAU;
+    a - tau * (a / tau).round()
+}
+
+/// Approaches the ball from behind along `dir`, aligns, and kicks once with `kick` when the
+/// ball is at the kicker. With `kick = None` it pushes the ball with the dribbler on instead
+/// (ball placement, dribbling).
+pub fn kick_ball(
+    ctx: &SkillContext,
+    robot: &Robot,
+    ball: &Ball,
+    dir: Vec2,
+    kick: Option<Kick>,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+) -> RobotCommand {
+    let dir = if dir.norm() > 1e-6 {
+        dir.normalize()
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    let face = angle_of(dir);
+    let rel = robot.pos - ball.pos;
+    let along = rel.dot(&dir); // negative: behind the ball
+    let lateral = (rel - dir * along).norm();
+    let heading_err = wrap(face - robot.orientation).abs();
+    let touch = ctx.touch_distance();
+    let aligned = along < -touch + 0.03 && lateral < 0.025 && heading_err < 0.12;
+    let angular = turn_to(
+        robot.orientation,
+        robot.angular_vel,
+        face,
+        ctx.config.robot.vel_max_w,
+        ctx.config.robot.acc_max_w,
+        ctx.period,
+    );
+    if aligned {
+        // Final approach: straight through the ball at a moderate speed, correcting sideways.
+        let side = rel - dir * along;
+        let approach = if kick.is_some() { 0.8 } else { 0.5 };
+        let vel = dir * approach - side * 4.0 + ball.vel;
+        let at_kicker = (-along) <= touch + 0.025 && lateral < 0.03 && heading_err < 0.12;
+        return RobotCommand {
+            id: robot.id,
+            vel: super::motion::cap(vel, limits.vel_max),
+            angular,
+            kick: if at_kicker { kick } else { None },
+            dribbler: if kick.is_none() { 1.0 } else { 0.0 },
+        };
+    }
+    // Get behind the ball first, keeping clear of it while on the wrong side.
+    let behind = ball.pos - dir * (touch + 0.12);
+    let mut obs: Vec<Obstacle> = obstacles.to_vec();
+    if along > -touch - 0.05 || lateral > 0.08 {
+        obs.push(Obstacle::Circle {
+            center: ball.pos,
+            radius: 0.1,
+        });
+    }
+    let goal = if (robot.pos - behind).norm() < 0.04 && heading_err < 0.12 {
+        // Lined up at the pre-kick point: creep in.
+        ball.pos - dir * (touch + 0.01)
+    } else {
+        behind
+    };
+    let vel = move_to(robot.pos, robot.vel, goal, &obs, ctx.field, limits);
+    RobotCommand {
+        id: robot.id,
+        vel,
+        angular,
+        kick: None,
+        dribbler: 0.0,
+    }
+}
+
+/// The ball's predicted path sampled at the pass step, for interception.
+pub fn ball_samples(ctx: &SkillContext, ball: &Ball, out: &mut Vec<BallSample>) {
+    let model = if ball.sliding {
+        StraightBall::kicked(&ctx.ball_params, ball.pos, ball.vel)
+    } else {
+        StraightBall::with_switch_speed(&ctx.ball_params, ball.pos, ball.vel, ball.vel.norm())
+    };
+    let f = ctx.field;
+    let bounds = FieldBounds {
+        half_length: f.half_length,
+        half_width: f.half_width,
+    };
+    sample_straight(&model, ctx.config.pass.dt, &bounds, out);
+}
+
+/// Where and when `robot` can first meet the moving ball (the models' interception point).
+pub fn interception(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> Option<(Vec2, f32)> {
+    let mut samples = Vec::with_capacity(512);
+    ball_samples(ctx, ball, &mut samples);
+    intercept(
+        &samples,
+        ctx.config.pass.dt,
+        robot.pos,
+        robot.vel,
+        ctx.config.robot.vel_max,
+        ctx.config.robot.acc_max,
+    )
+    .map(|i| (i.point, i.time))
+}
+
+/// Receives a moving ball: stands on its path at the interception point, facing it, with the
+/// dribbler on to damp it.
+pub fn receive(
+    ctx: &SkillContext,
+    robot: &Robot,
+    ball: &Ball,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+) -> RobotCommand {
+    let point = interception(ctx, robot, ball)
+        .map(|(p, _)| p)
+        .unwrap_or(ball.pos);
+    let face = angle_of(ball.pos - robot.pos);
+    // Stand so the kicker, not the centre, meets the ball.
+    let back = if ball.vel.norm() > 0.1 {
+        ball.vel.normalize()
+    } else {
+        Vec2::zeros()
+    };
+    let goal = point + back * ctx.touch_distance();
+    let mut cmd = go_to(ctx, robot, goal, face, obstacles, limits);
+    cmd.dribbler = 1.0;
+    cmd
+}
+
+/// The best open point of the goal we attack, seen from `from`, and the open angle (rad)
+/// around it. Robots block with their radius plus the ball's.
+pub fn best_shot(world: &World, from: Vec2, exclude: Option<u32>) -> Option<(Vec2, f32)> {
+    let f = &world.field;
+    let [low, high] = f.their_posts();
+    let n = 41;
+    let margin = 0.05;
+    let blockers: Vec<Vec2> = world
+        .theirs
+        .iter()
+        .chain(world.ours.iter().filter(|r| Some(r.id) != exclude))
+        .map(|r| r.pos)
+        .collect();
+    let clearance = 0.09 + BALL_RADIUS + 0.01;
+    let open: Vec<bool> = (0..n)
+        .map(|i| {
+            let t = i as f32 / (n - 1) as f32;
+            let p = Vec2::new(low.x, low.y + margin + (high.y - low.y - 2.0 * margin) * t);
+            blockers
+                .iter()
+                .all(|b| super::motion::dist_point_segment(*b, from, p) > clearance)
+        })
+        .collect();
+    // The longest run of open points.
+    let (mut best_start, mut best_len, mut start) = (0, 0, None);
+    for (i, o) in open.iter().chain(std::iter::once(&false)).enumerate() {
+        match (o, start) {
+            (true, None) => start = Some(i),
+            (false, Some(s)) => {
+                if i - s > best_len {
+                    best_len = i - s;
+                    best_start = s;
+                }
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if best_len == 0 {
+        return None;
+    }
+    let point_at = |i: usize| {
+        let t = i as f32 / (n - 1) as f32;
+        Vec2::new(low.x, low.y + margin + (high.y - low.y - 2.0 * margin) * t)
+    };
+    let a = point_at(best_start);
+    let b = point_at(best_start + best_len - 1);
+    let angle = wrap(angle_of(b - from) - angle_of(a - from)).abs();
+    Some(((a + b) / 2.0, angle))
+}
+
+/// The goalkeeper: on the line between ball and goal centre, on the ball's path when a shot
+/// comes, clearing a slow ball out of the defense area.
+pub fn goalie(
+    ctx: &SkillContext,
+    robot: &Robot,
+    ball: Option<&Ball>,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+) -> RobotCommand {
+    let f = ctx.field;
+    let goal = f.our_goal();
+    let line_x = -f.half_length + 0.12;
+    let Some(ball) = ball else {
+        return go_to(ctx, robot, Vec2::new(line_x, 0.0), 0.0, obstacles, limits);
+    };
+    let hw = f.goal_width / 2.0;
+    // A shot: the ball moves towards our goal line and crosses it near the goal.
+    if ball.vel.x < -0.3 {
+        let t = (line_x - ball.pos.x) / ball.vel.x;
+        let y = ball.pos.y + ball.vel.y * t;
+        if t > 0.0 && y.abs() < hw + 0.3 {
+            let target = Vec2::new(line_x, y.clamp(-hw, hw));
+            let mut l = *limits;
+            l.vel_max = ctx.config.robot.vel_max;
+            let mut cmd = go_to(ctx, robot, target, angle_of(ball.pos - robot.pos), &[], &l);
+            // Full speed sideways: the bang-bang command brakes only at the very end.
+            cmd.dribbler = 1.0;
+            return cmd;
+        }
+    }
+    // A slow ball in our defense area: clear it towards the side of the field.
+    if f.in_our_defense_area(ball.pos, -0.02) && ball.vel.norm() < 0.6 {
+        let side = if ball.pos.y >= 0.0 { 1.0 } else { -1.0 };
+        let dir = Vec2::new(1.0, 0.6 * side);
+        let kick = Kick {
+            mode: KickMode::Chip,
+            speed: ctx.config.kick.chip_max_speed.min(4.0),
+        };
+        return kick_ball(ctx, robot, ball, dir, Some(kick), &[], limits);
+    }
+    // Otherwise: on the bisector-ish line from the goal centre to the ball.
+    let to_ball = ball.pos - goal;
+    let dist = to_ball.norm().max(1e-3);
+    let depth = (0.1 + 0.1 * (dist / 3.0).min(1.0)).min(f.defense_depth * 0.5);
+    let mut target = goal + to_ball / dist * (depth / (to_ball.x / dist).max(0.3));
+    target.x = target
+        .x
+        .max(line_x - 0.02)
+        .min(-f.half_length + f.defense_depth - 0.15);
+    target.y = target.y.clamp(-hw, hw);
+    go_to(
+        ctx,
+        robot,
+        target,
+        angle_of(ball.pos - robot.pos),
+        obstacles,
+        limits,
+    )
+}
+
+/// A defender's spot: where the line from our goal centre to the ball leaves our defense area
+/// (grown by `gap`), moved sideways by `offset` along the area's edge.
+pub fn defender_spot(field: &Field, ball: Vec2, gap: f32, offset: f32) -> Vec2 {
+    let goal = field.our_goal();
+    let d = ball - goal;
+    let dir = if d.norm() > 1e-3 {
+        d.normalize()
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    let depth = field.defense_depth + gap;
+    let half_w = field.defense_width / 2.0 + gap;
+    // Exit point of the ray through the grown rectangle [goal.x, goal.x+depth] × [−half_w, half_w].
+    let tx = if dir.x > 1e-6 {
+        depth / dir.x
+    } else {
+        f32::INFINITY
+    };
+    let ty = if dir.y.abs() > 1e-6 {
+        half_w / dir.y.abs()
+    } else {
+        f32::INFINITY
+    };
+    let t = tx.min(ty);
+    let p = goal + dir * t;
+    let tangent = if tx <= ty {
+        Vec2::new(0.0, 1.0)
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    let mut q = p + tangent * offset * if tx <= ty { 1.0 } else { -dir.y.signum() };
+    q.x = q.x.max(-field.half_length + 0.1);
+    q.y = q.y.clamp(-field.half_width, field.half_width);
+    q
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn best_shot_finds_the_open_half_of_the_goal() {
+        let mut world = World::empty(Field::default());
+        world
+            .theirs
+            .push(Robot::at_rest(0, Vec2::new(5.8, -0.3), 0.0));
+        let (p, angle) = best_shot(&world, Vec2::new(3.0, 0.0), None).unwrap();
+        assert!(p.y > 0.1, "aims at the open upper half, got {p:?}");
+        assert!(angle > 0.05);
+        // Fully blocked: a wall of robots.
+        for (i, y) in [-0.8f32, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8]
+            .iter()
+            .enumerate()
+        {
+            world
+                .theirs
+                .push(Robot::at_rest(i as u32 + 1, Vec2::new(5.9, *y), 0.0));
+        }
+        assert!(best_shot(&world, Vec2::new(3.0, 0.0), None).is_none());
+    }
+
+    #[test]
+    fn defender_spot_is_outside_the_defense_area_on_the_ball_line() {
+        let f = Field::default();
+        let s = defender_spot(&f, Vec2::new(0.0, 0.0), 0.2, 0.0);
+        assert!(!f.in_our_defense_area(s, 0.1), "{s:?}");
+        assert!(
+            s.y.abs() < 1e-4 && (s.x - (-6.0 + 2.0)).abs() < 1e-4,
+            "{s:?}"
+        );
+        let s = defender_spot(&f, Vec2::new(-5.5, 3.5), 0.2, 0.0);
+        assert!(!f.in_our_defense_area(s, 0.1), "{s:?}");
+    }
+}
