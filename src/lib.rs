@@ -3,4 +3,6 @@
 //! The core (physics, world, pass, score, ai, sim) is sans-IO; `io` is the only module that
 //! touches bytes and sockets. See README.md and `../shared/design.md`.
 
+pub mod cli;
+pub mod io;
 pub mod proto;
