@@ -11,6 +11,7 @@ use anyhow::{Context, bail};
 use clap::{Args, Subcommand, ValueEnum};
 
 use super::EndpointArgs;
+use crate::config::Config;
 use crate::io::capture::CaptureReader;
 use crate::io::decode::{self, Counters};
 use crate::io::logfile::{LogReader, LogWriter, MessageType};
@@ -101,20 +102,22 @@ pub struct DumpArgs {
     pub limit: Option<u64>,
 }
 
-/// Runs a `log` subcommand, printing to stdout. Builds a tokio runtime for `record` and
+/// Runs a `log` subcommand, printing to stdout; endpoints not given as flags come from
+/// `config.network`. Builds a tokio runtime for `record` and
 /// `replay`; an async caller should call [`record`] and [`replay`] directly instead.
-pub fn run(cmd: LogCommand) -> anyhow::Result<()> {
+pub fn run(cmd: LogCommand, config: &Config) -> anyhow::Result<()> {
+    let net = &config.network;
     let stdout = std::io::stdout();
     match cmd {
         LogCommand::Info(a) => info(&a.file, a.json, &mut stdout.lock()),
         LogCommand::Dump(a) => dump(&a.file, a.kind, a.limit, &mut stdout.lock()),
         LogCommand::Record(a) => {
-            let (v, r) = (a.endpoints.vision(), a.endpoints.referee());
+            let (v, r) = (a.endpoints.vision(net), a.endpoints.referee(net));
             let seconds = a.seconds.map(positive_duration).transpose()?;
             runtime()?.block_on(record(&a.file, seconds, v, r, !a.no_index))
         }
         LogCommand::Replay(a) => {
-            let (v, r) = (a.endpoints.vision(), a.endpoints.referee());
+            let (v, r) = (a.endpoints.vision(net), a.endpoints.referee(net));
             runtime()?.block_on(replay(&a.file, a.speed, v, r, a.ttl))
         }
     }

@@ -6,31 +6,46 @@ pub mod log;
 
 use std::net::{Ipv4Addr, SocketAddrV4};
 
+use crate::config::NetworkConfig;
 use crate::io::multicast::Endpoint;
 
-/// Where the multicast streams are, until the configuration file provides them. Defaults are
-/// the league's: SSL-Vision 224.5.23.2:10006 (grSim sends on 10020), referee 224.5.23.1:10003.
-#[derive(Debug, Clone, clap::Args)]
+/// Command-line overrides of the multicast streams; whatever is not given comes from the
+/// `[network]` section of the configuration (league defaults: SSL-Vision 224.5.23.2:10006,
+/// grSim 10020, referee 224.5.23.1:10003, interface 0.0.0.0).
+#[derive(Debug, Clone, Default, clap::Args)]
 pub struct EndpointArgs {
-    /// Vision multicast group and port (grSim: 224.5.23.2:10020).
-    #[arg(long, value_name = "ADDR:PORT", default_value = "224.5.23.2:10006")]
-    pub vision: SocketAddrV4,
-    /// Referee (game controller) multicast group and port.
-    #[arg(long, value_name = "ADDR:PORT", default_value = "224.5.23.1:10003")]
-    pub referee: SocketAddrV4,
-    /// Local interface address to join the groups on and send from (127.0.0.1 for loopback).
-    #[arg(long, value_name = "IP", default_value = "0.0.0.0")]
-    pub interface: Ipv4Addr,
+    /// Vision multicast group and port [config: network.vision_group/vision_port].
+    #[arg(long, value_name = "ADDR:PORT")]
+    pub vision: Option<SocketAddrV4>,
+    /// Referee multicast group and port [config: network.referee_group/referee_port].
+    #[arg(long, value_name = "ADDR:PORT")]
+    pub referee: Option<SocketAddrV4>,
+    /// Local interface address to join on and send from, 127.0.0.1 for loopback
+    /// [config: network.interface].
+    #[arg(long, value_name = "IP")]
+    pub interface: Option<Ipv4Addr>,
 }
 
 impl EndpointArgs {
-    /// The vision stream.
-    pub fn vision(&self) -> Endpoint {
-        Endpoint::new(*self.vision.ip(), self.vision.port()).on(self.interface)
+    fn interface(&self, net: &NetworkConfig) -> Ipv4Addr {
+        self.interface.unwrap_or(net.interface)
     }
 
-    /// The referee stream.
-    pub fn referee(&self) -> Endpoint {
-        Endpoint::new(*self.referee.ip(), self.referee.port()).on(self.interface)
+    /// The vision stream: the flag if given, else the configuration.
+    pub fn vision(&self, net: &NetworkConfig) -> Endpoint {
+        let (group, port) = self
+            .vision
+            .map_or((net.vision_group, net.vision_port), |a| (*a.ip(), a.port()));
+        Endpoint::new(group, port).on(self.interface(net))
+    }
+
+    /// The referee stream: the flag if given, else the configuration.
+    pub fn referee(&self, net: &NetworkConfig) -> Endpoint {
+        let (group, port) = self
+            .referee
+            .map_or((net.referee_group, net.referee_port), |a| {
+                (*a.ip(), a.port())
+            });
+        Endpoint::new(group, port).on(self.interface(net))
     }
 }
