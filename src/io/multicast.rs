@@ -150,7 +150,9 @@ pub fn sender(ep: &Endpoint, ttl: u32) -> io::Result<UdpSocket> {
 
 /// A tokio socket connected to a unicast target (grSim's command port 20011, the simulation
 /// protocol's 10300..10302). Replies (`Robots_Status`, `RobotControlResponse`) come back to
-/// this socket's port, so keep it to read them. Must be called inside a tokio runtime.
+/// this socket's port, so keep it to read them. Because the socket is connected, an ICMP
+/// "port unreachable" (simulator not running yet) surfaces as `ConnectionRefused` on a later
+/// `send`/`recv`: treat that as transient. Must be called inside a tokio runtime.
 pub async fn unicast_sender(target: SocketAddr) -> io::Result<UdpSocket> {
     let local: SocketAddr = match target {
         SocketAddr::V4(_) => SocketAddr::from((Ipv4Addr::UNSPECIFIED, 0)),
