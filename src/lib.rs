@@ -4,6 +4,7 @@
 //! touches bytes and sockets. See README.md and `../shared/design.md`.
 
 pub mod ai;
+pub mod cli;
 pub mod command;
 pub mod config;
 pub mod geometry;
