@@ -12,3 +12,4 @@ pub mod io;
 pub mod physics;
 pub mod proto;
 pub mod world;
+// pub mod live; (enabled when world::tracker lands)

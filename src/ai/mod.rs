@@ -5,6 +5,7 @@
 //! live loop, the embedded simulator, the trainer and the tests all drive the same code.
 
 pub mod attack;
+// pub mod context; (enabled when world::game lands)
 pub mod motion;
 pub mod roles;
 pub mod skills;

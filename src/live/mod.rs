@@ -1,0 +1,186 @@
+//! The live loop (`tikitaka run`): vision and referee in over multicast, the tracker and the
+//! referee state machine, the team's tick, and commands out over the radio at a fixed rate.
+//!
+//! Receiving runs in tokio tasks that only decode and forward, so a slow tick never drops
+//! datagrams; the loop itself is one task that owns every piece of state. A watchdog stops
+//! every robot when no vision frame arrived for `radio.vision_timeout`.
+
+pub mod radio;
+
+use crate::ai::{Context, Team};
+use crate::command::Commands;
+use crate::config::Config;
+use crate::io::decode::{Counters, decode_referee, decode_vision};
+use crate::io::multicast::{Endpoint, receiver};
+use crate::proto::{Referee, SslWrapperPacket};
+use crate::world::game::GameTracker;
+use crate::world::tracker::Tracker;
+use anyhow::Context as _;
+use radio::Radio;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+use tokio::sync::mpsc;
+
+/// Seconds since the Unix epoch: the receive clock of the tracker.
+pub fn unix_now() -> f64 {
+    SystemTime::now().duration_since(UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64())
+}
+
+/// What the receiving tasks forward.
+enum Input {
+    Vision(SslWrapperPacket, f64),
+    Referee(Referee),
+}
+
+/// Per-second figures for the status line.
+#[derive(Default)]
+struct Stats {
+    frames: u32,
+    tick_us: Vec<u32>,
+}
+
+impl Stats {
+    fn percentile(&mut self, p: f64) -> f64 {
+        if self.tick_us.is_empty() {
+            return 0.0;
+        }
+        self.tick_us.sort_unstable();
+        let i = ((self.tick_us.len() - 1) as f64 * p).round() as usize;
+        self.tick_us[i] as f64 / 1000.0
+    }
+}
+
+/// Spawns a task that receives one stream, decodes it and forwards it; bad datagrams are
+/// counted and skipped (the counters are logged every second by the loop).
+fn spawn_receiver<T: Send + 'static>(
+    ep: Endpoint,
+    decode: fn(&[u8]) -> Result<T, crate::io::decode::DecodeError>,
+    wrap: fn(T, f64) -> Input,
+    tx: mpsc::Sender<Input>,
+    counters: std::sync::Arc<std::sync::Mutex<Counters>>,
+) -> anyhow::Result<()> {
+    let socket = receiver(&ep).with_context(|| format!("listening on {ep}"))?;
+    tokio::spawn(async move {
+        let mut buf = vec![0u8; 65536];
+        loop {
+            let n = match socket.recv(&mut buf).await {
+                Ok(n) => n,
+                Err(e) => {
+                    tracing::warn!("receive on {ep} failed: {e}");
+                    tokio::time::sleep(Duration::from_millis(10)).await;
+                    continue;
+                }
+            };
+            let decoded = decode(&buf[..n]);
+            let item = match counters.lock() {
+                Ok(mut c) => c.record(decoded),
+                Err(_) => decoded.ok(),
+            };
+            if let Some(msg) = item
+                && tx.send(wrap(msg, unix_now())).await.is_err()
+            {
+                return;
+            }
+        }
+    });
+    Ok(())
+}
+
+/// Runs the team until Ctrl-C (or for `seconds`, when given).
+pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
+    let n = &config.network;
+    let vision_ep = Endpoint::new(n.vision_group, n.vision_port).on(n.interface);
+    let referee_ep = Endpoint::new(n.referee_group, n.referee_port).on(n.interface);
+    let (tx, mut rx) = mpsc::channel::<Input>(1024);
+    let vision_counters = std::sync::Arc::new(std::sync::Mutex::new(Counters::default()));
+    let referee_counters = std::sync::Arc::new(std::sync::Mutex::new(Counters::default()));
+    spawn_receiver(vision_ep, decode_vision, Input::Vision, tx.clone(), vision_counters.clone())?;
+    spawn_receiver(referee_ep, decode_referee, |r, _| Input::Referee(r), tx, referee_counters.clone())?;
+
+    let mut tracker = Tracker::new(&config);
+    let mut game = GameTracker::new(&config);
+    let mut team = Team::new(&config);
+    let mut radio = Radio::open(&config, config.team.color).await?;
+    tracing::info!(
+        "running as {:?}: vision {vision_ep}, referee {referee_ep}, radio {}",
+        config.team.color,
+        radio.name()
+    );
+    let period = Duration::from_secs_f64(1.0 / config.radio.rate_hz);
+    let mut ticker = tokio::time::interval(period);
+    ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let mut last_vision: Option<f64> = None;
+    let mut saw_referee = false;
+    let mut stats = Stats::default();
+    let mut last_status = Instant::now();
+    let started = Instant::now();
+    let mut last_commands = Commands::default();
+    loop {
+        tokio::select! {
+            input = rx.recv() => match input {
+                Some(Input::Vision(packet, t)) => {
+                    if let Some(g) = &packet.geometry {
+                        tracker.push_geometry(g);
+                    }
+                    if let Some(d) = &packet.detection {
+                        tracker.push_detection(d, t);
+                        last_vision = Some(t);
+                        stats.frames += 1;
+                    }
+                }
+                Some(Input::Referee(r)) => {
+                    game.push_referee(&r);
+                    saw_referee = true;
+                }
+                None => anyhow::bail!("the receivers stopped"),
+            },
+            _ = ticker.tick() => {
+                let now = unix_now();
+                let frame = game.frame();
+                let silent = last_vision.is_none_or(|t| now - t > config.radio.vision_timeout);
+                let tick_start = Instant::now();
+                let world = tracker.world(now, &frame);
+                let commands = if silent {
+                    // Vision is gone: every robot we commanded stops.
+                    Commands::stop_all(last_commands.robots.iter().map(|c| c.id).chain(world.ours.iter().map(|r| r.id)).collect::<std::collections::BTreeSet<_>>())
+                } else {
+                    game.push_ball(world.ball.map(|b| b.pos));
+                    let ctx = if saw_referee {
+                        Context::from_game(game.game())
+                    } else {
+                        Context::free_play(&config)
+                    };
+                    team.tick(&world, &ctx)
+                };
+                stats.tick_us.push(tick_start.elapsed().as_micros() as u32);
+                tracker.set_commands(&commands, now, &frame);
+                radio.send(&commands, now, |id| world.our_robot(id).map(|r| r.orientation)).await;
+                radio.poll_replies();
+                last_commands = commands;
+                if last_status.elapsed() >= Duration::from_secs(1) {
+                    let secs = last_status.elapsed().as_secs_f64();
+                    let (p50, p99) = (stats.percentile(0.5), stats.percentile(0.99));
+                    let bad_vision = vision_counters.lock().map(|c| c.bad).unwrap_or(0);
+                    tracing::info!(
+                        "vision {:.0} frames/s (bad {}), tick p50 {:.2} ms p99 {:.2} ms, state {:?}{}, ours {} theirs {} ball {}",
+                        stats.frames as f64 / secs,
+                        bad_vision,
+                        p50,
+                        p99,
+                        game.game().state,
+                        if silent { " [NO VISION: robots stopped]" } else { "" },
+                        world.ours.len(),
+                        world.theirs.len(),
+                        world.ball.map_or("lost".to_string(), |b| format!("({:.2}, {:.2})", b.pos.x, b.pos.y)),
+                    );
+                    stats = Stats::default();
+                    last_status = Instant::now();
+                }
+                if seconds.is_some_and(|s| started.elapsed().as_secs_f64() >= s) {
+                    // Leave the robots standing.
+                    radio.send(&Commands::stop_all(last_commands.robots.iter().map(|c| c.id)), now, |_| None).await;
+                    return Ok(());
+                }
+            }
+        }
+    }
+}
