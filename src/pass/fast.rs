@@ -1,0 +1,158 @@
+//! The CPU fast path: the reference's answer, found with far fewer model evaluations.
+//!
+//! Exactness rests on three facts:
+//! 1. A step is accepted by exactly the test [`crate::physics::intercept`] applies (reachable,
+//!    `time_2d_lower_bound ≤ k·Δt`, `time_2d ≤ k·Δt`), on exactly the same samples.
+//! 2. Steps and robots are only skipped on a *valid* lower bound of `time_2d`, shrunk by a slack
+//!    far above f32 rounding. The bounds work in the frame of the kick line (unit u, normal n):
+//!    the α model's motion has |a| ≤ amax and |v| ≤ V = sqrt(|v0|² + vmax²) (each axis keeps
+//!    |v_axis| ≤ max(|v0_axis|, vmax·share)), so its projection on any direction is a 1D motion
+//!    with those limits that ends at rest, and `time_1d` with (V, amax) is a lower bound.
+//!    - across the line: every sample lies on the line, so T ≥ T⊥ = time_1d(−n·(p−O), n·v0) for
+//!      all steps: no step below k⊥ = ceil(T⊥/Δt) can be accepted, and neither can the rest point.
+//!    - along the line: T ≥ time_1d(s_k − u·(p−O), u·v0) for the sample at distance s_k.
+//! 3. Per team, robots are visited in order of (k⊥, id); a robot is searched only over steps that
+//!    could still beat the best (step, id) found so far, and the visit stops at the first robot
+//!    whose k⊥ already loses. So the first interceptor of each team (the one the margin test and
+//!    the digest need) is exactly the reference's, while most robots cost one `time_1d`.
+//!
+//! Work is split over (mode, direction) with rayon: the 16 speeds of a direction share the
+//! per-robot line bounds.
+
+use super::frame::{Frame, Hit, Outcome};
+use super::grid::Action;
+use super::scene::Team;
+use crate::geometry::Vec2;
+use crate::physics::{BallSample, time_1d, time_2d, time_2d_lower_bound};
+use rayon::prelude::*;
+
+/// Relative and absolute slack (s) taken off every lower bound before it may reject.
+const REL_SLACK: f32 = 1e-4;
+const ABS_SLACK: f32 = 1e-4;
+
+#[inline]
+fn shrink(t: f32) -> f32 {
+    t * (1.0 - REL_SLACK) - ABS_SLACK
+}
+
+/// Per robot, for one kick direction.
+#[derive(Clone, Copy)]
+struct LineBound {
+    robot: usize,
+    id: u32,
+    /// No step below this can be accepted.
+    k_min: u32,
+    /// u·(p − O): where the robot stands along the line.
+    along: f32,
+    /// u·v0.
+    v_along: f32,
+    /// The speed cap V of the bound.
+    vcap: f32,
+}
+
+/// The outcome of every action, in grid order. `speeds` = actions per direction.
+pub fn outcomes(frame: &Frame, actions: &[Action], speeds: usize) -> Vec<Outcome> {
+    let mut out = vec![Outcome::default(); actions.len()];
+    out.par_chunks_mut(speeds.max(1))
+        .zip(actions.par_chunks(speeds.max(1)))
+        .for_each_init(
+            || (Vec::new(), Vec::new(), Vec::new(), Vec::new()),
+            |(samples, along, ours, theirs), (out, acts)| {
+                line_bounds(frame, acts[0].dir, ours, theirs);
+                for (o, a) in out.iter_mut().zip(acts) {
+                    frame.sample(a, samples);
+                    along.clear();
+                    along.extend(samples.iter().map(|s: &BallSample| (s.pos - frame.origin).dot(&a.dir)));
+                    *o = Outcome {
+                        ours: first_of_team(frame, samples, along, ours),
+                        theirs: first_of_team(frame, samples, along, theirs),
+                    };
+                }
+            },
+        );
+    out
+}
+
+/// The line bounds of every robot for direction `u`, per team, sorted by (k_min, id).
+fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut Vec<LineBound>) {
+    ours.clear();
+    theirs.clear();
+    for (i, r) in frame.robots.iter().enumerate() {
+        let w = r.pos - frame.origin;
+        let perp = u.x * w.y - u.y * w.x;
+        let v_perp = u.x * r.vel.y - u.y * r.vel.x;
+        let vcap = (r.vel.norm_squared() + r.vmax * r.vmax).sqrt();
+        let t_perp = shrink(time_1d(-perp, v_perp, vcap, r.amax));
+        let k_min = if t_perp > 0.0 { (t_perp / frame.dt).ceil().min(u32::MAX as f32) as u32 } else { 0 };
+        let b = LineBound { robot: i, id: r.id, k_min, along: w.dot(&u), v_along: r.vel.dot(&u), vcap };
+        match r.team {
+            Team::Ours => ours.push(b),
+            Team::Theirs => theirs.push(b),
+        }
+    }
+    ours.sort_unstable_by_key(|b| (b.k_min, b.id));
+    theirs.sort_unstable_by_key(|b| (b.k_min, b.id));
+}
+
+/// The team's first interceptor (earliest step, then lowest id) by branch and bound.
+fn first_of_team(frame: &Frame, samples: &[BallSample], along: &[f32], team: &[LineBound]) -> Option<Hit> {
+    let n = samples.len();
+    if n == 0 {
+        return None;
+    }
+    let dt = frame.dt;
+    let mut best: Option<Hit> = None;
+    for b in team {
+        // Steps at or beyond this cannot win; u64 avoids overflow at u32::MAX.
+        let bound: u64 = match best {
+            Some(h) => {
+                if (b.k_min, b.id) > (h.k, h.id) {
+                    break;
+                }
+                h.k as u64 + (b.id < h.id) as u64
+            }
+            None => u64::MAX,
+        };
+        let r = &frame.robots[b.robot];
+        let start = b.k_min as usize;
+        let end = (bound.min(n as u64)) as usize; // exclusive
+        let mut found = None;
+        for k in start..end {
+            let s = &samples[k];
+            if !s.reachable {
+                continue;
+            }
+            let tk = k as f32 * dt;
+            if shrink(time_1d(along[k] - b.along, b.v_along, b.vcap, r.amax)) > tk {
+                continue;
+            }
+            if time_2d_lower_bound(r.pos, r.vel, s.pos, r.vmax, r.amax) > tk {
+                continue;
+            }
+            if time_2d(r.pos, r.vel, s.pos, r.vmax, r.amax) <= tk {
+                found = Some(Hit { id: b.id, k: k as u32, point: s.pos });
+                break;
+            }
+        }
+        if found.is_none() && bound >= n as u64 {
+            // Every path step is ruled out: the ball at rest may still be reached (the
+            // definition in physics::intercept).
+            let last = samples[n - 1];
+            if last.at_rest && last.reachable {
+                let t = time_2d(r.pos, r.vel, last.pos, r.vmax, r.amax);
+                let k_rest = (n - 1) as u32;
+                let mut k = ((t / dt).ceil() as u32).max(k_rest);
+                if (k as f32) * dt < t {
+                    k = k.saturating_add(1);
+                }
+                if (k as u64) < bound {
+                    found = Some(Hit { id: b.id, k, point: last.pos });
+                }
+            }
+        }
+        if found.is_some() {
+            best = found;
+        }
+    }
+    best
+}

@@ -1,0 +1,306 @@
+//! The feature vector x_k of one CACOP (action, receiver), normalized to [0, 1].
+//!
+//! Computed on the CPU from the interception (step, point) for every backend, so that the fast
+//! path and the GPU path give the reference's features whenever they give its interceptions.
+//! The scorer consumes [`Features::to_array`]; indices are the `idx::*` constants.
+//!
+//! | index | name | raw quantity | normalized by |
+//! |---|---|---|---|
+//! | 0 | receive_time | receiver's interception time k·Δt | 5 s (clamped to 1) |
+//! | 1 | open_angle | goal angle seen from the point, minus what opponents cover | π |
+//! | 2 | open_fraction | open_angle / whole goal angle | — |
+//! | 3 | goal_distance | point → centre of the opponent goal | field diagonal |
+//! | 4 | redirect_angle | between the ball's incoming direction and point → goal | π |
+//! | 5 | time_margin | fastest opponent's interception time − receiver's | 2 s (clamped; 1 when no opponent gets the ball) |
+//! | 6 | ball_speed | ball speed when received | kick.flat_max_speed |
+//! | 7 | pass_distance | kick point → interception point | field diagonal |
+//! | 8 | chip | 1 for a chip kick, 0 for flat | — |
+//!
+//! Opponents block the goal as discs of radius robot radius + ball radius at their current
+//! positions, and only when they stand between the point and the goal line.
+
+use crate::geometry::{Field, Vec2};
+use std::f32::consts::PI;
+
+/// Ball radius (m), added to the robot radius for blocking.
+pub const BALL_RADIUS: f32 = 0.0215;
+/// Receive times are divided by this (s).
+pub const TIME_SCALE: f32 = 5.0;
+/// Time margins are divided by this (s).
+pub const MARGIN_SCALE: f32 = 2.0;
+
+/// Number of features.
+pub const N_FEATURES: usize = 9;
+
+/// Named indices into the feature array.
+pub mod idx {
+    pub const RECEIVE_TIME: usize = 0;
+    pub const OPEN_ANGLE: usize = 1;
+    pub const OPEN_FRACTION: usize = 2;
+    pub const GOAL_DISTANCE: usize = 3;
+    pub const REDIRECT_ANGLE: usize = 4;
+    pub const TIME_MARGIN: usize = 5;
+    pub const BALL_SPEED: usize = 6;
+    pub const PASS_DISTANCE: usize = 7;
+    pub const CHIP: usize = 8;
+}
+
+/// Names in index order (for JSON and plots).
+pub const NAMES: [&str; N_FEATURES] = [
+    "receive_time",
+    "open_angle",
+    "open_fraction",
+    "goal_distance",
+    "redirect_angle",
+    "time_margin",
+    "ball_speed",
+    "pass_distance",
+    "chip",
+];
+
+/// The plain struct view of the feature array (all normalized).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Features {
+    pub receive_time: f32,
+    pub open_angle: f32,
+    pub open_fraction: f32,
+    pub goal_distance: f32,
+    pub redirect_angle: f32,
+    pub time_margin: f32,
+    pub ball_speed: f32,
+    pub pass_distance: f32,
+    pub chip: f32,
+}
+
+impl Features {
+    pub fn to_array(&self) -> [f32; N_FEATURES] {
+        [
+            self.receive_time,
+            self.open_angle,
+            self.open_fraction,
+            self.goal_distance,
+            self.redirect_angle,
+            self.time_margin,
+            self.ball_speed,
+            self.pass_distance,
+            self.chip,
+        ]
+    }
+
+    pub fn from_array(a: [f32; N_FEATURES]) -> Self {
+        Self {
+            receive_time: a[idx::RECEIVE_TIME],
+            open_angle: a[idx::OPEN_ANGLE],
+            open_fraction: a[idx::OPEN_FRACTION],
+            goal_distance: a[idx::GOAL_DISTANCE],
+            redirect_angle: a[idx::REDIRECT_ANGLE],
+            time_margin: a[idx::TIME_MARGIN],
+            ball_speed: a[idx::BALL_SPEED],
+            pass_distance: a[idx::PASS_DISTANCE],
+            chip: a[idx::CHIP],
+        }
+    }
+}
+
+/// What the features of one CACOP are computed from.
+#[derive(Clone, Copy, Debug)]
+pub struct FeatureInput {
+    /// Where the ball was kicked from.
+    pub origin: Vec2,
+    /// Where the receiver meets the ball.
+    pub point: Vec2,
+    /// Unit direction the ball travels in.
+    pub ball_dir: Vec2,
+    /// Ball speed at the interception (m/s).
+    pub ball_speed: f32,
+    /// Receiver's interception time (s).
+    pub receive_time: f32,
+    /// Fastest opponent's interception time (s), `None` when no opponent gets the ball.
+    pub opponent_time: Option<f32>,
+    pub chip: bool,
+}
+
+/// Fixed context of one sweep: geometry and the opponents that block the goal.
+#[derive(Clone, Debug)]
+pub struct FeatureContext {
+    pub field: Field,
+    pub opponents: Vec<Vec2>,
+    /// Blocking radius (robot radius + ball radius).
+    pub block_radius: f32,
+    /// Ball speeds are divided by this (kick.flat_max_speed).
+    pub speed_scale: f32,
+}
+
+impl FeatureContext {
+    pub fn compute(&self, f: &FeatureInput) -> Features {
+        let goal = self.field.their_goal();
+        let diag = 2.0 * self.field.half_length.hypot(self.field.half_width);
+        let (open, total) =
+            open_goal_angle(f.point, self.field.their_posts(), &self.opponents, self.block_radius);
+        let margin = match f.opponent_time {
+            Some(t) => ((t - f.receive_time).max(0.0) / MARGIN_SCALE).min(1.0),
+            None => 1.0,
+        };
+        Features {
+            receive_time: (f.receive_time / TIME_SCALE).min(1.0),
+            open_angle: open / PI,
+            open_fraction: if total > 0.0 { open / total } else { 0.0 },
+            goal_distance: (goal - f.point).norm() / diag,
+            redirect_angle: angle_between(f.ball_dir, goal - f.point) / PI,
+            time_margin: margin,
+            ball_speed: (f.ball_speed / self.speed_scale).clamp(0.0, 1.0),
+            pass_distance: (f.point - f.origin).norm() / diag,
+            chip: if f.chip { 1.0 } else { 0.0 },
+        }
+    }
+}
+
+/// Unsigned angle between two vectors (rad, in [0, π]); 0 when either is zero.
+pub fn angle_between(a: Vec2, b: Vec2) -> f32 {
+    if a.norm_squared() == 0.0 || b.norm_squared() == 0.0 {
+        return 0.0;
+    }
+    (a.x * b.y - a.y * b.x).abs().atan2(a.dot(&b))
+}
+
+/// (open, total): the angle (rad) under which the goal between `posts` is seen from `p`, and how
+/// much of it is not covered by discs of radius `radius` around `blockers` that stand between
+/// `p` and the goal line.
+pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32) -> (f32, f32) {
+    let mid = 0.5 * (posts[0] + posts[1]);
+    let axis = mid - p;
+    let base = axis.y.atan2(axis.x);
+    let rel = |v: Vec2| wrap(v.y.atan2(v.x) - base);
+    let (a, b) = (rel(posts[0] - p), rel(posts[1] - p));
+    let (lo, hi) = (a.min(b), a.max(b));
+    let total = hi - lo;
+    if total <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let goal_dist = axis.norm();
+    let mut covered: Vec<(f32, f32)> = Vec::new();
+    for &o in blockers {
+        let d = o - p;
+        let dist = d.norm();
+        // Behind the point (seen from the goal) or beyond the goal line: no block.
+        if d.dot(&axis) <= 0.0 || dist > goal_dist + radius {
+            continue;
+        }
+        if dist <= radius {
+            return (0.0, total);
+        }
+        let half = (radius / dist).asin();
+        let c = rel(d);
+        let (s, e) = ((c - half).max(lo), (c + half).min(hi));
+        if s < e {
+            covered.push((s, e));
+        }
+    }
+    covered.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut blocked = 0.0;
+    let mut cur: Option<(f32, f32)> = None;
+    for (s, e) in covered {
+        cur = match cur {
+            Some((cs, ce)) if s <= ce => Some((cs, ce.max(e))),
+            Some((cs, ce)) => {
+                blocked += ce - cs;
+                Some((s, e))
+            }
+            None => Some((s, e)),
+        };
+    }
+    if let Some((cs, ce)) = cur {
+        blocked += ce - cs;
+    }
+    ((total - blocked).max(0.0), total)
+}
+
+fn wrap(a: f32) -> f32 {
+    let t = std::f32::consts::TAU;
+    a - t * ((a + PI) / t).floor()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ctx(opponents: Vec<Vec2>) -> FeatureContext {
+        FeatureContext {
+            field: Field::default(),
+            opponents,
+            block_radius: 0.09 + BALL_RADIUS,
+            speed_scale: 6.5,
+        }
+    }
+
+    fn input(point: Vec2, dir: Vec2) -> FeatureInput {
+        FeatureInput {
+            origin: Vec2::new(0.0, 0.0),
+            point,
+            ball_dir: dir,
+            ball_speed: 2.0,
+            receive_time: 1.0,
+            opponent_time: Some(1.5),
+            chip: false,
+        }
+    }
+
+    #[test]
+    fn open_goal_from_two_metres() {
+        // Goal 1.8 m wide at x = 6: seen from (4, 0) under 2 atan(0.9 / 2).
+        let f = ctx(vec![]).compute(&input(Vec2::new(4.0, 0.0), Vec2::new(1.0, 0.0)));
+        let want = 2.0 * (0.9f32 / 2.0).atan();
+        assert!((f.open_angle * PI - want).abs() < 1e-5, "{}", f.open_angle * PI);
+        assert!((f.open_fraction - 1.0).abs() < 1e-6);
+        assert!((f.goal_distance - 2.0 / 15.0).abs() < 1e-6);
+        assert!((f.receive_time - 0.2).abs() < 1e-6);
+        assert!((f.time_margin - 0.25).abs() < 1e-6);
+        assert!((f.pass_distance - 4.0 / 15.0).abs() < 1e-6);
+        assert!((f.ball_speed - 2.0 / 6.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn opponent_in_front_blocks_its_disc_and_one_behind_blocks_nothing() {
+        let r = 0.09 + BALL_RADIUS;
+        let p = Vec2::new(4.0, 0.0);
+        let total = 2.0 * (0.9f32 / 2.0).atan();
+        let f = ctx(vec![Vec2::new(5.0, 0.0)]).compute(&input(p, Vec2::new(1.0, 0.0)));
+        let want = total - 2.0 * (r / 1.0).asin();
+        assert!((f.open_angle * PI - want).abs() < 1e-5, "{} vs {want}", f.open_angle * PI);
+        let f = ctx(vec![Vec2::new(3.0, 0.0)]).compute(&input(p, Vec2::new(1.0, 0.0)));
+        assert!((f.open_angle * PI - total).abs() < 1e-5);
+        // Close in front: the disc covers the whole goal.
+        let f = ctx(vec![Vec2::new(4.2, 0.0)]).compute(&input(p, Vec2::new(1.0, 0.0)));
+        assert_eq!(f.open_angle, 0.0);
+        assert_eq!(f.open_fraction, 0.0);
+        // Two overlapping discs count once.
+        let f = ctx(vec![Vec2::new(5.0, 0.0), Vec2::new(5.0, 0.01)])
+            .compute(&input(p, Vec2::new(1.0, 0.0)));
+        let want2 = total - ((r / 1.0).asin() + (0.01f32.atan() + (r / 1.00005f32).asin()));
+        assert!((f.open_angle * PI - want2).abs() < 1e-4, "{} vs {want2}", f.open_angle * PI);
+    }
+
+    #[test]
+    fn redirect_angle_of_straight_and_square_passes() {
+        // Ball rolling straight at the goal: nothing to redirect.
+        let f = ctx(vec![]).compute(&input(Vec2::new(3.0, 0.0), Vec2::new(1.0, 0.0)));
+        assert!(f.redirect_angle.abs() < 1e-6);
+        // Square pass along +y to a receiver in front of the goal: a right angle.
+        let f = ctx(vec![]).compute(&input(Vec2::new(3.0, 0.0), Vec2::new(0.0, 1.0)));
+        assert!((f.redirect_angle - 0.5).abs() < 1e-6);
+        // Ball coming back from the goal: a full turn.
+        let f = ctx(vec![]).compute(&input(Vec2::new(3.0, 0.0), Vec2::new(-1.0, 0.0)));
+        assert!((f.redirect_angle - 1.0).abs() < 1e-6);
+        // No opponent gets the ball: full margin.
+        let mut i = input(Vec2::new(3.0, 0.0), Vec2::new(1.0, 0.0));
+        i.opponent_time = None;
+        assert_eq!(ctx(vec![]).compute(&i).time_margin, 1.0);
+    }
+
+    #[test]
+    fn array_and_struct_views_agree() {
+        let f = ctx(vec![]).compute(&input(Vec2::new(1.0, 2.0), Vec2::new(0.6, 0.8)));
+        assert_eq!(Features::from_array(f.to_array()), f);
+        assert_eq!(f.to_array()[idx::REDIRECT_ANGLE], f.redirect_angle);
+    }
+}

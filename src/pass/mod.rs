@@ -1,0 +1,193 @@
+//! The feasible collaborative behaviour set (the paper's pass search).
+//!
+//! For every action ⟨mode, direction, speed⟩ of the grid ([`grid`]) and every robot (both teams,
+//! the leader excluded) the first interception is predicted with the physics definition
+//! ([`crate::physics::intercept`]); per action the first interceptor of each team is kept
+//! ([`Outcome`]); an action whose first interceptor is ours, ahead of every opponent by the
+//! margin, inside the field and outside the defense areas, gives a CACOP with a feature vector
+//! ([`features`]).
+//!
+//! Three backends find the outcomes and must agree: [`reference`] (the obvious loops, the
+//! oracle), [`fast`] (CPU, pruned with valid lower bounds, exact), [`gpu`] (wgpu compute,
+//! `shaders/sweep.wgsl`, f32: equal except at near-ties). Judging and features are shared
+//! ([`frame`]). Entry point: [`Sweeper`].
+
+pub mod fast;
+pub mod features;
+pub mod frame;
+pub mod gpu;
+pub mod grid;
+pub mod reference;
+pub mod scene;
+
+pub use features::{Features, N_FEATURES};
+pub use frame::{Cacop, Frame, Hit, Outcome, digest};
+pub use grid::{Action, ActionGrid};
+pub use scene::{Scene, Team};
+
+use crate::config::{Config, SweepBackend};
+use crate::world::World;
+use std::time::Instant;
+
+/// Which backend produced a result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Backend {
+    Reference,
+    Cpu,
+    Gpu,
+}
+
+impl Backend {
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Reference => "reference",
+            Backend::Cpu => "cpu",
+            Backend::Gpu => "gpu",
+        }
+    }
+}
+
+/// Wall-clock times of one sweep (ms).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Timings {
+    /// Finding every action's first interceptors.
+    pub outcomes_ms: f64,
+    /// Judging feasibility and computing features.
+    pub judge_ms: f64,
+    pub total_ms: f64,
+}
+
+/// Everything one sweep found.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SweepResult {
+    pub backend: Backend,
+    /// Per action (grid order): the first interceptor of each team.
+    pub outcomes: Vec<Outcome>,
+    /// The feasible set B, in grid order.
+    pub cacops: Vec<Cacop>,
+    pub timings: Timings,
+}
+
+impl SweepResult {
+    /// Stable hash over every action's first interceptor per team (id and step).
+    pub fn digest(&self) -> String {
+        digest(&self.outcomes)
+    }
+
+    /// The best CACOPs by [`provisional_score`], best first.
+    pub fn best(&self, n: usize) -> Vec<&Cacop> {
+        let mut v: Vec<&Cacop> = self.cacops.iter().collect();
+        v.sort_by(|a, b| provisional_score(&b.features).total_cmp(&provisional_score(&a.features)));
+        v.truncate(n);
+        v
+    }
+}
+
+/// A provisional linear score of the normalized features (higher is better), until the scorer
+/// module replaces it: open goal, close to the goal, quick, safe, easy to redirect.
+pub fn provisional_score(f: &Features) -> f32 {
+    1.5 * f.open_fraction + 1.0 * f.open_angle - 1.0 * f.goal_distance - 0.5 * f.receive_time
+        + 0.8 * f.time_margin
+        - 0.3 * f.redirect_angle
+}
+
+/// Why a sweep could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error("leader {0} is not one of our robots on the field")]
+    NoLeader(u32),
+}
+
+/// Holds the action grid, the config and (for the GPU) the device, pipelines and buffers.
+pub struct Sweeper {
+    config: Config,
+    grid: ActionGrid,
+    backend: Backend,
+    gpu: Option<gpu::GpuSweep>,
+    /// Why the GPU is not used, when `auto` or `gpu` was asked for and none came up.
+    pub gpu_unavailable: Option<String>,
+}
+
+impl Sweeper {
+    /// Picks the backend from `[pass] backend`; `auto` and `gpu` fall back to the CPU fast path
+    /// (logging why) when no adapter is found.
+    pub fn new(config: &Config) -> Self {
+        Self::with_backend(config, config.pass.backend)
+    }
+
+    pub fn with_backend(config: &Config, choice: SweepBackend) -> Self {
+        Self::with_grid(config, choice, ActionGrid::from_config(config))
+    }
+
+    /// A sweeper over an explicit grid (tests use reduced grids).
+    pub fn with_grid(config: &Config, choice: SweepBackend, grid: ActionGrid) -> Self {
+        let (backend, gpu, why) = match choice {
+            SweepBackend::Reference => (Backend::Reference, None, None),
+            SweepBackend::Cpu => (Backend::Cpu, None, None),
+            SweepBackend::Auto | SweepBackend::Gpu => match gpu::GpuSweep::new(config, &grid) {
+                Ok(g) => (Backend::Gpu, Some(g), None),
+                Err(e) => {
+                    tracing::warn!("GPU sweep unavailable ({e:#}); using the CPU fast path");
+                    (Backend::Cpu, None, Some(format!("{e:#}")))
+                }
+            },
+        };
+        Self { config: config.clone(), grid, backend, gpu, gpu_unavailable: why }
+    }
+
+    pub fn backend(&self) -> Backend {
+        self.backend
+    }
+
+    pub fn grid(&self) -> &ActionGrid {
+        &self.grid
+    }
+
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// The sweep for `leader` kicking in `world` (no goalkeeper privilege).
+    pub fn sweep(&mut self, world: &World, leader: u32) -> Result<SweepResult, SweepError> {
+        self.sweep_with_goalie(world, leader, None)
+    }
+
+    /// The sweep, knowing our goalkeeper's id (from the referee).
+    pub fn sweep_with_goalie(
+        &mut self,
+        world: &World,
+        leader: u32,
+        goalie: Option<u32>,
+    ) -> Result<SweepResult, SweepError> {
+        let t0 = Instant::now();
+        let frame =
+            Frame::new(&self.config, world, leader, goalie).ok_or(SweepError::NoLeader(leader))?;
+        let actions = self.grid.actions();
+        let outcomes = match (self.backend, self.gpu.as_mut()) {
+            (Backend::Reference, _) => reference::outcomes(&frame, actions),
+            (Backend::Gpu, Some(g)) => g.outcomes(&frame, actions),
+            _ => fast::outcomes(&frame, actions, self.grid.speeds as usize),
+        };
+        let t1 = Instant::now();
+        let cacops = judge_all(&frame, actions, &outcomes);
+        let t2 = Instant::now();
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        Ok(SweepResult {
+            backend: self.backend,
+            outcomes,
+            cacops,
+            timings: Timings { outcomes_ms: ms(t0, t1), judge_ms: ms(t1, t2), total_ms: ms(t0, t2) },
+        })
+    }
+}
+
+/// The CACOPs of all outcomes, in grid order.
+pub fn judge_all(frame: &Frame, actions: &[Action], outcomes: &[Outcome]) -> Vec<Cacop> {
+    actions
+        .iter()
+        .zip(outcomes)
+        .enumerate()
+        .filter_map(|(i, (a, o))| frame.judge(i, a, o))
+        .collect()
+}
