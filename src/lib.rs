@@ -9,3 +9,4 @@ pub mod config;
 pub mod geometry;
 pub mod command;
 pub mod world;
+pub mod pass;

@@ -116,7 +116,7 @@ impl Scene {
     pub fn random(seed: u64, field: Field) -> Self {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let (hl, hw) = (field.half_length, field.half_width);
-        let mut point = |rng: &mut rand_chacha::ChaCha8Rng| {
+        let point = |rng: &mut rand_chacha::ChaCha8Rng| {
             Vec2::new(rng.random_range(-hl..hl), rng.random_range(-hw..hw))
         };
         let ball = point(&mut rng);
