@@ -13,3 +13,4 @@ pub mod physics;
 pub mod proto;
 pub mod world;
 // pub mod live; (enabled when world::tracker lands)
+pub mod pass;
