@@ -101,10 +101,8 @@ proptest! {
         let i = flip.index(flipped.len());
         flipped[i] ^= 1 << bit;
         if let Ok(r) = LogReader::new(Cursor::new(&flipped)) {
-            for rec in r {
-                if let Ok(rec) = rec {
-                    prop_assert!(rec.payload.len() <= flipped.len());
-                }
+            for rec in r.flatten() {
+                prop_assert!(rec.payload.len() <= flipped.len());
             }
         }
     }

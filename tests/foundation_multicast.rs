@@ -1,5 +1,5 @@
 //! Multicast over loopback: one sender, two receivers on the same group and port (SO_REUSEADDR
-//! + SO_REUSEPORT), both get the datagram. Needs the group routed to `lo` on machines whose
+//! and SO_REUSEPORT), both get the datagram. Needs the group routed to `lo` on machines whose
 //! default route is elsewhere: `ip route replace 224.0.0.0/4 dev lo` (the CI script does it).
 
 use std::net::Ipv4Addr;

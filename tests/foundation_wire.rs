@@ -309,7 +309,7 @@ fn every_message_family_round_trips() {
                     },
                     x: Some(1.0),
                     y: Some(0.0),
-                    orientation: Some(3.14),
+                    orientation: Some(1.5),
                     present: Some(true),
                     ..Default::default()
                 }],

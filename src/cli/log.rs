@@ -108,7 +108,7 @@ pub struct DumpArgs {
 pub fn run(cmd: LogCommand, config: &Config) -> anyhow::Result<()> {
     let net = &config.network;
     let stdout = std::io::stdout();
-    match cmd {
+    let result = match cmd {
         LogCommand::Info(a) => info(&a.file, a.json, &mut stdout.lock()),
         LogCommand::Dump(a) => dump(&a.file, a.kind, a.limit, &mut stdout.lock()),
         LogCommand::Record(a) => {
@@ -120,13 +120,32 @@ pub fn run(cmd: LogCommand, config: &Config) -> anyhow::Result<()> {
             let (v, r) = (a.endpoints.vision(net), a.endpoints.referee(net));
             runtime()?.block_on(replay(&a.file, a.speed, v, r, a.ttl))
         }
-    }
+    };
+    broken_pipe_is_success(result)
 }
 
 /// Runs a `capture` subcommand, printing to stdout.
 pub fn run_capture(cmd: CaptureCommand) -> anyhow::Result<()> {
-    match cmd {
+    broken_pipe_is_success(match cmd {
         CaptureCommand::Info(a) => info(&a.file, a.json, &mut std::io::stdout().lock()),
+    })
+}
+
+/// `tikitaka log dump … | head` closes stdout early: that ends the command, it is no error.
+fn broken_pipe_is_success(result: anyhow::Result<()>) -> anyhow::Result<()> {
+    use std::io::ErrorKind::BrokenPipe;
+    match result {
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == BrokenPipe)
+                    || c.downcast_ref::<serde_json::Error>()
+                        .is_some_and(|j| j.io_error_kind() == Some(BrokenPipe))
+            }) =>
+        {
+            Ok(())
+        }
+        r => r,
     }
 }
 
@@ -161,10 +180,11 @@ pub fn info(file: &Path, json: bool, out: &mut impl Write) -> anyhow::Result<()>
     Ok(())
 }
 
+/// `(receive time ns, type, payload)` items of a recording, whatever its format.
+pub type Messages = Box<dyn Iterator<Item = anyhow::Result<(i64, MessageType, Vec<u8>)>>>;
+
 /// A recording opened for reading, whatever its format, as `(t_ns, type, payload)` items.
-pub fn open_messages(
-    file: &Path,
-) -> anyhow::Result<Box<dyn Iterator<Item = anyhow::Result<(i64, MessageType, Vec<u8>)>>>> {
+pub fn open_messages(file: &Path) -> anyhow::Result<Messages> {
     let format = sniff_format(file).with_context(|| format!("opening {}", file.display()))?;
     let name = file.display().to_string();
     Ok(match format {

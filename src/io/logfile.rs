@@ -300,7 +300,9 @@ impl<R: Read> LogReader<R> {
             offset: start,
             reason,
         };
-        if payload.len() < INDEX_TRAILER_LEN || (payload.len() - INDEX_TRAILER_LEN) % 8 != 0 {
+        if payload.len() < INDEX_TRAILER_LEN
+            || !(payload.len() - INDEX_TRAILER_LEN).is_multiple_of(8)
+        {
             return Err(bad(format!(
                 "payload of {} bytes is not n × 8 offsets + 8-byte back-offset + \"INDEXED\"",
                 payload.len()
