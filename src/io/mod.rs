@@ -8,6 +8,7 @@ pub mod capture;
 pub mod decode;
 pub mod logfile;
 pub mod multicast;
+pub mod radio;
 pub mod summary;
 
 use std::io::Read;
