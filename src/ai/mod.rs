@@ -9,6 +9,7 @@ pub mod attack;
 pub mod motion;
 pub mod roles;
 pub mod skills;
+pub mod sweep_planner;
 
 use crate::command::{Commands, Kick, RobotCommand};
 use crate::config::{Config, KickMode};
@@ -97,10 +98,15 @@ pub struct Team {
 
 impl Team {
     pub fn new(config: &Config) -> Self {
-        Self::with_planner(config, Box::new(attack::LinePassPlanner::default()))
+        let planner = sweep_planner::SweepPassPlanner::new(
+            config,
+            Box::new(sweep_planner::ProvisionalScorer),
+        );
+        Self::with_planner(config, Box::new(planner))
     }
 
-    /// With a given pass planner (the feasible-set sweep, or the simple line check).
+    /// With a given pass planner (the feasible-set sweep is the default; `attack::LinePassPlanner`
+    /// is the simple line check).
     pub fn with_planner(config: &Config, planner: Box<dyn PassPlanner + Send>) -> Self {
         Self {
             config: std::sync::Arc::new(config.clone()),

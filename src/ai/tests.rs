@@ -76,3 +76,33 @@ fn extra_robots_park_when_a_card_lowers_the_limit() {
         );
     }
 }
+
+#[test]
+fn the_sweep_planner_passes_to_the_free_teammate() {
+    use crate::ai::attack::PassPlanner;
+    let mut config = Config::default();
+    config.pass.backend = crate::config::SweepBackend::Cpu;
+    let mut w = World::empty(Field::default());
+    w.ball = Some(Ball::at_rest(Vec2::new(0.0, 0.0)));
+    w.ours.push(Robot::at_rest(1, Vec2::new(-0.12, 0.0), 0.0));
+    w.ours.push(Robot::at_rest(2, Vec2::new(2.5, 1.5), 0.0));
+    w.theirs
+        .push(Robot::at_rest(0, Vec2::new(5.5, 0.0), std::f32::consts::PI));
+    let mut planner =
+        sweep_planner::SweepPassPlanner::new(&config, Box::new(sweep_planner::ProvisionalScorer));
+    let (decision, _) = planner
+        .best_pass(&w, 1, &config)
+        .expect("a free teammate gives a pass");
+    match decision {
+        attack::Decision::Pass {
+            receiver,
+            point,
+            kick,
+        } => {
+            assert_eq!(receiver, 2);
+            assert!((point - Vec2::new(2.5, 1.5)).norm() < 2.0, "{point:?}");
+            assert!(kick.kick.speed > 0.0);
+        }
+        other => panic!("expected a pass, got {other:?}"),
+    }
+}
