@@ -29,6 +29,8 @@ pub struct Config {
     pub kick: KickConfig,
     pub ball: BallConfig,
     pub pass: PassConfig,
+    pub tracker: TrackerConfig,
+    pub game: GameConfig,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -68,7 +70,10 @@ pub struct TeamConfig {
 
 impl Default for TeamConfig {
     fn default() -> Self {
-        Self { color: TeamColor::Blue, side: SideChoice::Referee }
+        Self {
+            color: TeamColor::Blue,
+            side: SideChoice::Referee,
+        }
     }
 }
 
@@ -218,7 +223,10 @@ pub struct OpponentConfig {
 
 impl Default for OpponentConfig {
     fn default() -> Self {
-        Self { vel_max: 3.0, acc_max: 4.5 }
+        Self {
+            vel_max: 3.0,
+            acc_max: 4.5,
+        }
     }
 }
 
@@ -232,7 +240,11 @@ pub struct KickConfig {
 
 impl Default for KickConfig {
     fn default() -> Self {
-        Self { flat_max_speed: 6.5, min_speed: 0.5, chip_max_speed: 5.0 }
+        Self {
+            flat_max_speed: 6.5,
+            min_speed: 0.5,
+            chip_max_speed: 5.0,
+        }
     }
 }
 
@@ -328,17 +340,109 @@ impl Default for PassConfig {
     }
 }
 
+/// The vision tracker (`world::tracker`): noise models, gates, timeouts, latency, kicks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrackerConfig {
+    pub vision_latency: f64,
+    pub max_clock_skew: f64,
+    pub field_margin: f32,
+    pub min_confidence: f32,
+    pub robot_timeout: f64,
+    pub ball_timeout: f64,
+    pub max_measurement_delay: f64,
+    pub robot_pos_noise: f32,
+    pub robot_angle_noise: f32,
+    pub robot_acc_noise: f32,
+    pub robot_angular_acc_noise: f32,
+    pub ball_pos_noise: f32,
+    pub ball_acc_noise: f32,
+    pub ball_acc_noise_near_robot: f32,
+    pub gate_sigmas: f32,
+    pub robot_gate_min: f32,
+    pub ball_gate_min: f32,
+    pub reinit_after: u32,
+    pub use_commands: bool,
+    pub kick_dv: f32,
+    pub kick_robot_distance: f32,
+    pub kick_fit_samples: u32,
+    pub kick_fit_tolerance: f32,
+    pub chip_min_height: f32,
+}
+
+impl Default for TrackerConfig {
+    fn default() -> Self {
+        Self {
+            vision_latency: 0.0,
+            max_clock_skew: 1.0,
+            field_margin: 0.3,
+            min_confidence: 0.1,
+            robot_timeout: 0.5,
+            ball_timeout: 1.0,
+            max_measurement_delay: 0.1,
+            robot_pos_noise: 0.003,
+            robot_angle_noise: 0.02,
+            robot_acc_noise: 20.0,
+            robot_angular_acc_noise: 80.0,
+            ball_pos_noise: 0.003,
+            ball_acc_noise: 2.0,
+            ball_acc_noise_near_robot: 30.0,
+            gate_sigmas: 5.0,
+            robot_gate_min: 0.15,
+            ball_gate_min: 0.3,
+            reinit_after: 5,
+            use_commands: true,
+            kick_dv: 0.8,
+            kick_robot_distance: 0.2,
+            kick_fit_samples: 4,
+            kick_fit_tolerance: 0.02,
+            chip_min_height: 0.05,
+        }
+    }
+}
+
+/// The referee state machine (`world::game`): the rule numbers it needs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GameConfig {
+    pub ball_moved_distance: f32,
+    pub free_kick_time: f64,
+    pub kickoff_time: f64,
+    pub stop_max_speed: f32,
+    pub stop_ball_distance: f32,
+}
+
+impl Default for GameConfig {
+    fn default() -> Self {
+        Self {
+            ball_moved_distance: 0.05,
+            free_kick_time: 10.0,
+            kickoff_time: 10.0,
+            stop_max_speed: 1.5,
+            stop_ball_distance: 0.5,
+        }
+    }
+}
+
 /// A configuration error, naming where it comes from.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
     #[error("cannot read config file {file}: {source}")]
-    Read { file: PathBuf, source: std::io::Error },
+    Read {
+        file: PathBuf,
+        source: std::io::Error,
+    },
     /// Syntax errors, unknown keys, wrong types: toml's message carries line, column and key.
     #[error("in config file {file}: {message}")]
     Parse { file: String, message: String },
     /// A value out of its range.
     #[error("in config file {file}{line}: key `{key}`: {message}", line = line.map(|l| format!(", line {l}")).unwrap_or_default())]
-    Invalid { file: String, line: Option<usize>, key: String, message: String },
+    Invalid {
+        file: String,
+        line: Option<usize>,
+        key: String,
+        message: String,
+    },
 }
 
 /// One source of configuration text.
@@ -357,20 +461,31 @@ impl Config {
     pub fn load(files: &[PathBuf]) -> Result<Self, ConfigError> {
         let mut layers = Vec::new();
         for file in files {
-            let text = std::fs::read_to_string(file)
-                .map_err(|source| ConfigError::Read { file: file.clone(), source })?;
-            layers.push(Layer { name: file.display().to_string(), text });
+            let text = std::fs::read_to_string(file).map_err(|source| ConfigError::Read {
+                file: file.clone(),
+                source,
+            })?;
+            layers.push(Layer {
+                name: file.display().to_string(),
+                text,
+            });
         }
         Self::load_layers(layers)
     }
 
     /// Parses configuration text as if it were one file layered over the defaults (tests, scenes).
     pub fn from_toml_str(name: &str, text: &str) -> Result<Self, ConfigError> {
-        Self::load_layers(vec![Layer { name: name.into(), text: text.into() }])
+        Self::load_layers(vec![Layer {
+            name: name.into(),
+            text: text.into(),
+        }])
     }
 
     fn load_layers(extra: Vec<Layer>) -> Result<Self, ConfigError> {
-        let mut layers = vec![Layer { name: DEFAULT_NAME.into(), text: DEFAULT_TOML.into() }];
+        let mut layers = vec![Layer {
+            name: DEFAULT_NAME.into(),
+            text: DEFAULT_TOML.into(),
+        }];
         layers.extend(extra);
         let mut merged = toml::Table::new();
         for layer in &layers {
@@ -380,17 +495,28 @@ impl Config {
                 file: layer.name.clone(),
                 message: e.to_string(),
             })?;
-            let table: toml::Table = toml::from_str(&layer.text).map_err(|e| {
-                ConfigError::Parse { file: layer.name.clone(), message: e.to_string() }
-            })?;
+            let table: toml::Table =
+                toml::from_str(&layer.text).map_err(|e| ConfigError::Parse {
+                    file: layer.name.clone(),
+                    message: e.to_string(),
+                })?;
             merge_tables(&mut merged, table);
         }
-        let config: Config = merged.try_into().map_err(|e: toml::de::Error| {
-            ConfigError::Parse { file: "(merged layers)".into(), message: e.to_string() }
-        })?;
+        let config: Config =
+            merged
+                .try_into()
+                .map_err(|e: toml::de::Error| ConfigError::Parse {
+                    file: "(merged layers)".into(),
+                    message: e.to_string(),
+                })?;
         if let Some((key, message)) = config.validate().into_iter().next() {
             let (file, line) = locate_key(&layers, &key);
-            return Err(ConfigError::Invalid { file, line, key, message });
+            return Err(ConfigError::Invalid {
+                file,
+                line,
+                key,
+                message,
+            });
         }
         Ok(config)
     }
@@ -400,7 +526,10 @@ impl Config {
         let mut errors = Vec::new();
         let mut positive = |key: &str, v: f64| {
             if !(v.is_finite() && v > 0.0) {
-                errors.push((key.to_string(), format!("must be a positive number, is {v}")));
+                errors.push((
+                    key.to_string(),
+                    format!("must be a positive number, is {v}"),
+                ));
             }
         };
         positive("radio.rate_hz", self.radio.rate_hz);
@@ -458,7 +587,10 @@ impl Config {
         check(
             self.kick.flat_max_speed <= 6.5,
             "kick.flat_max_speed",
-            format!("the rules cap the ball at 6.5 m/s, is {}", self.kick.flat_max_speed),
+            format!(
+                "the rules cap the ball at 6.5 m/s, is {}",
+                self.kick.flat_max_speed
+            ),
         );
         check(
             self.kick.min_speed <= self.kick.flat_max_speed
@@ -467,7 +599,11 @@ impl Config {
             "must not exceed the flat and chip limits".into(),
         );
         let k = self.ball.k_switch;
-        check(k > 0.0 && k <= 1.0, "ball.k_switch", format!("must be in (0, 1], is {k}"));
+        check(
+            k > 0.0 && k <= 1.0,
+            "ball.k_switch",
+            format!("must be in (0, 1], is {k}"),
+        );
         let c = &self.ball.chip;
         check(
             c.angle_deg > 0.0 && c.angle_deg < 90.0,
@@ -479,7 +615,11 @@ impl Config {
             ("ball.chip.damping_xy_first_hop", c.damping_xy_first_hop),
             ("ball.chip.damping_xy_other_hops", c.damping_xy_other_hops),
         ] {
-            check((0.0..1.0).contains(&v), key, format!("must be in [0, 1), is {v}"));
+            check(
+                (0.0..1.0).contains(&v),
+                key,
+                format!("must be in [0, 1), is {v}"),
+            );
         }
         check(
             c.min_hop_height > 0.0,
@@ -487,19 +627,100 @@ impl Config {
             format!("must be > 0, is {}", c.min_hop_height),
         );
         let p = &self.pass;
-        check(!p.modes.is_empty(), "pass.modes", "needs at least one kick mode".into());
+        check(
+            !p.modes.is_empty(),
+            "pass.modes",
+            "needs at least one kick mode".into(),
+        );
         check(
             (1..=1024).contains(&p.directions),
             "pass.directions",
             format!("must be 1..=1024, is {}", p.directions),
         );
-        check((1..=256).contains(&p.speeds), "pass.speeds", format!("must be 1..=256, is {}", p.speeds));
+        check(
+            (1..=256).contains(&p.speeds),
+            "pass.speeds",
+            format!("must be 1..=256, is {}", p.speeds),
+        );
         check(
             (1..=32).contains(&p.max_robots),
             "pass.max_robots",
             format!("must be 1..=32, is {}", p.max_robots),
         );
-        check(p.margin >= 0.0, "pass.margin", format!("must be >= 0, is {}", p.margin));
+        check(
+            p.margin >= 0.0,
+            "pass.margin",
+            format!("must be >= 0, is {}", p.margin),
+        );
+        let t = &self.tracker;
+        for (key, v) in [
+            ("tracker.max_clock_skew", t.max_clock_skew),
+            ("tracker.robot_timeout", t.robot_timeout),
+            ("tracker.ball_timeout", t.ball_timeout),
+            ("tracker.max_measurement_delay", t.max_measurement_delay),
+            ("tracker.robot_pos_noise", t.robot_pos_noise as f64),
+            ("tracker.robot_angle_noise", t.robot_angle_noise as f64),
+            ("tracker.robot_acc_noise", t.robot_acc_noise as f64),
+            (
+                "tracker.robot_angular_acc_noise",
+                t.robot_angular_acc_noise as f64,
+            ),
+            ("tracker.ball_pos_noise", t.ball_pos_noise as f64),
+            ("tracker.ball_acc_noise", t.ball_acc_noise as f64),
+            (
+                "tracker.ball_acc_noise_near_robot",
+                t.ball_acc_noise_near_robot as f64,
+            ),
+            ("tracker.gate_sigmas", t.gate_sigmas as f64),
+            ("tracker.robot_gate_min", t.robot_gate_min as f64),
+            ("tracker.ball_gate_min", t.ball_gate_min as f64),
+            ("tracker.kick_dv", t.kick_dv as f64),
+            ("tracker.kick_robot_distance", t.kick_robot_distance as f64),
+            ("tracker.kick_fit_tolerance", t.kick_fit_tolerance as f64),
+            ("tracker.chip_min_height", t.chip_min_height as f64),
+            (
+                "game.ball_moved_distance",
+                self.game.ball_moved_distance as f64,
+            ),
+            ("game.free_kick_time", self.game.free_kick_time),
+            ("game.kickoff_time", self.game.kickoff_time),
+            ("game.stop_max_speed", self.game.stop_max_speed as f64),
+            (
+                "game.stop_ball_distance",
+                self.game.stop_ball_distance as f64,
+            ),
+        ] {
+            check(
+                v.is_finite() && v > 0.0,
+                key,
+                format!("must be a positive number, is {v}"),
+            );
+        }
+        check(
+            t.vision_latency.is_finite() && (0.0..1.0).contains(&t.vision_latency),
+            "tracker.vision_latency",
+            format!("must be in [0, 1) s, is {}", t.vision_latency),
+        );
+        check(
+            t.field_margin >= 0.0,
+            "tracker.field_margin",
+            format!("must be >= 0, is {}", t.field_margin),
+        );
+        check(
+            (0.0..=1.0).contains(&t.min_confidence),
+            "tracker.min_confidence",
+            format!("must be in [0, 1], is {}", t.min_confidence),
+        );
+        check(
+            t.reinit_after >= 1,
+            "tracker.reinit_after",
+            "must be >= 1".into(),
+        );
+        check(
+            (3..=20).contains(&t.kick_fit_samples),
+            "tracker.kick_fit_samples",
+            format!("must be 3..=20, is {}", t.kick_fit_samples),
+        );
         errors
     }
 }
@@ -533,7 +754,10 @@ fn locate_key(layers: &[Layer], key: &str) -> (String, Option<usize>) {
             return (layer.name.clone(), Some(line));
         }
     }
-    (layers.last().map(|l| l.name.clone()).unwrap_or_default(), None)
+    (
+        layers.last().map(|l| l.name.clone()).unwrap_or_default(),
+        None,
+    )
 }
 
 /// 1-based line of `leaf = …` inside `[section]` (plain tables only, which is what our files use).
@@ -586,7 +810,11 @@ mod tests {
         let text_table: toml::Table = toml::from_str(DEFAULT_TOML).unwrap();
         fn keys(t: &toml::Table, prefix: &str, out: &mut Vec<String>) {
             for (k, v) in t {
-                let full = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                let full = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
                 match v {
                     toml::Value::Table(sub) => keys(sub, &full, out),
                     _ => out.push(full),
@@ -634,7 +862,11 @@ mod tests {
 
     #[test]
     fn shipped_profiles_load() {
-        for name in ["config/grsim.toml", "config/field.toml", "config/default.toml"] {
+        for name in [
+            "config/grsim.toml",
+            "config/field.toml",
+            "config/default.toml",
+        ] {
             Config::load(&[repo_path(name)]).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
         let g = Config::load(&[repo_path("config/grsim.toml")]).unwrap();
@@ -657,7 +889,10 @@ mod tests {
         let err = Config::from_toml_str("mine.toml", "\n[network]\nvision_port = \"ten\"\n")
             .unwrap_err()
             .to_string();
-        assert!(err.contains("mine.toml") && err.contains("vision_port"), "{err}");
+        assert!(
+            err.contains("mine.toml") && err.contains("vision_port"),
+            "{err}"
+        );
         assert!(err.contains("line 3"), "{err}");
     }
 

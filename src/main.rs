@@ -7,7 +7,11 @@ use std::process::ExitCode;
 use tikitaka::config::Config;
 
 #[derive(Parser)]
-#[command(name = "tikitaka", version, about = "RoboCup SSL team AI (feasible collaborative behaviour sets)")]
+#[command(
+    name = "tikitaka",
+    version,
+    about = "RoboCup SSL team AI (feasible collaborative behaviour sets)"
+)]
 struct Cli {
     /// Config files layered over config/default.toml, in order.
     #[arg(long, global = true)]
@@ -26,6 +30,16 @@ enum Command {
     /// Inspect raw captures (u64 LE ns, u32 LE length, payload).
     #[command(subcommand)]
     Capture(tikitaka::cli::log::CaptureCommand),
+    /// Run the tracker over an SSL log or raw capture: merged frames and kicks (SI units).
+    Track {
+        file: PathBuf,
+        /// JSON lines (keys in docs/world.md) instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Our normalized frame (our goal at -x) instead of the vision frame.
+        #[arg(long)]
+        normalized: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -52,6 +66,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
+        Command::Track {
+            file,
+            json,
+            normalized,
+        } => tikitaka::cli::track::run(&file, json, normalized, &config)?,
     }
     Ok(())
 }

@@ -4,6 +4,17 @@
 //! The tracker (`tracker.rs`) builds `World` from vision; the referee state machine
 //! (`game.rs`) builds `Game`. The simulator and tests may build `World` directly.
 
+pub mod filter;
+pub mod frame;
+pub mod game;
+pub mod kick;
+pub mod tracker;
+
+pub use frame::Frame;
+pub use game::{Game, GameState, GameTracker, Owner};
+pub use kick::KickEvent;
+pub use tracker::Tracker;
+
 use crate::geometry::{Field, Vec2};
 
 /// One robot as the tracker sees it.
@@ -19,7 +30,13 @@ pub struct Robot {
 
 impl Robot {
     pub fn at_rest(id: u32, pos: Vec2, orientation: f32) -> Self {
-        Self { id, pos, vel: Vec2::zeros(), orientation, angular_vel: 0.0 }
+        Self {
+            id,
+            pos,
+            vel: Vec2::zeros(),
+            orientation,
+            angular_vel: 0.0,
+        }
     }
 }
 
@@ -37,7 +54,12 @@ pub struct Ball {
 
 impl Ball {
     pub fn at_rest(pos: Vec2) -> Self {
-        Self { pos, vel: Vec2::zeros(), z: 0.0, sliding: false }
+        Self {
+            pos,
+            vel: Vec2::zeros(),
+            z: 0.0,
+            sliding: false,
+        }
     }
 }
 
@@ -57,7 +79,13 @@ pub struct World {
 
 impl World {
     pub fn empty(field: Field) -> Self {
-        Self { time: 0.0, field, ball: None, ours: Vec::new(), theirs: Vec::new() }
+        Self {
+            time: 0.0,
+            field,
+            ball: None,
+            ours: Vec::new(),
+            theirs: Vec::new(),
+        }
     }
 
     pub fn our_robot(&self, id: u32) -> Option<&Robot> {
