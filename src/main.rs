@@ -7,11 +7,7 @@ use std::process::ExitCode;
 use tikitaka::config::Config;
 
 #[derive(Parser)]
-#[command(
-    name = "tikitaka",
-    version,
-    about = "RoboCup SSL team AI (feasible collaborative behaviour sets)"
-)]
+#[command(name = "tikitaka", version, about = "RoboCup SSL team AI (feasible collaborative behaviour sets)")]
 struct Cli {
     /// Config files layered over config/default.toml, in order.
     #[arg(long, global = true)]
@@ -66,11 +62,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
-        Command::Track {
-            file,
-            json,
-            normalized,
-        } => tikitaka::cli::track::run(&file, json, normalized, &config)?,
+        Command::Track { file, json, normalized } => {
+            tikitaka::cli::track::run(&file, json, normalized, &config)?
+        }
     }
     Ok(())
 }
