@@ -29,9 +29,11 @@ pub struct Config {
     pub kick: KickConfig,
     pub ball: BallConfig,
     pub pass: PassConfig,
+    pub tracker: TrackerConfig,
+    pub game: GameConfig,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum TeamColor {
     Blue,
@@ -338,6 +340,90 @@ impl Default for PassConfig {
     }
 }
 
+/// The vision tracker (`world::tracker`): noise models, gates, timeouts, latency, kicks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrackerConfig {
+    pub vision_latency: f64,
+    pub max_clock_skew: f64,
+    pub field_margin: f32,
+    pub min_confidence: f32,
+    pub robot_timeout: f64,
+    pub ball_timeout: f64,
+    pub max_measurement_delay: f64,
+    pub robot_pos_noise: f32,
+    pub robot_angle_noise: f32,
+    pub robot_acc_noise: f32,
+    pub robot_angular_acc_noise: f32,
+    pub ball_pos_noise: f32,
+    pub ball_acc_noise: f32,
+    pub ball_acc_noise_near_robot: f32,
+    pub gate_sigmas: f32,
+    pub robot_gate_min: f32,
+    pub ball_gate_min: f32,
+    pub reinit_after: u32,
+    pub use_commands: bool,
+    pub kick_dv: f32,
+    pub kick_robot_distance: f32,
+    pub kick_fit_samples: u32,
+    pub kick_fit_tolerance: f32,
+    pub chip_min_height: f32,
+}
+
+impl Default for TrackerConfig {
+    fn default() -> Self {
+        Self {
+            vision_latency: 0.0,
+            max_clock_skew: 1.0,
+            field_margin: 0.3,
+            min_confidence: 0.1,
+            robot_timeout: 0.5,
+            ball_timeout: 1.0,
+            max_measurement_delay: 0.1,
+            robot_pos_noise: 0.003,
+            robot_angle_noise: 0.02,
+            robot_acc_noise: 20.0,
+            robot_angular_acc_noise: 80.0,
+            ball_pos_noise: 0.003,
+            ball_acc_noise: 2.0,
+            ball_acc_noise_near_robot: 30.0,
+            gate_sigmas: 5.0,
+            robot_gate_min: 0.15,
+            ball_gate_min: 0.3,
+            reinit_after: 5,
+            use_commands: true,
+            kick_dv: 0.8,
+            kick_robot_distance: 0.2,
+            kick_fit_samples: 4,
+            kick_fit_tolerance: 0.02,
+            chip_min_height: 0.05,
+        }
+    }
+}
+
+/// The referee state machine (`world::game`): the rule numbers it needs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GameConfig {
+    pub ball_moved_distance: f32,
+    pub free_kick_time: f64,
+    pub kickoff_time: f64,
+    pub stop_max_speed: f32,
+    pub stop_ball_distance: f32,
+}
+
+impl Default for GameConfig {
+    fn default() -> Self {
+        Self {
+            ball_moved_distance: 0.05,
+            free_kick_time: 10.0,
+            kickoff_time: 10.0,
+            stop_max_speed: 1.5,
+            stop_ball_distance: 0.5,
+        }
+    }
+}
+
 /// A configuration error, naming where it comes from.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -561,10 +647,51 @@ impl Config {
             "pass.max_robots",
             format!("must be 1..=32, is {}", p.max_robots),
         );
+        check(p.margin >= 0.0, "pass.margin", format!("must be >= 0, is {}", p.margin));
+        let t = &self.tracker;
+        for (key, v) in [
+            ("tracker.max_clock_skew", t.max_clock_skew),
+            ("tracker.robot_timeout", t.robot_timeout),
+            ("tracker.ball_timeout", t.ball_timeout),
+            ("tracker.max_measurement_delay", t.max_measurement_delay),
+            ("tracker.robot_pos_noise", t.robot_pos_noise as f64),
+            ("tracker.robot_angle_noise", t.robot_angle_noise as f64),
+            ("tracker.robot_acc_noise", t.robot_acc_noise as f64),
+            ("tracker.robot_angular_acc_noise", t.robot_angular_acc_noise as f64),
+            ("tracker.ball_pos_noise", t.ball_pos_noise as f64),
+            ("tracker.ball_acc_noise", t.ball_acc_noise as f64),
+            ("tracker.ball_acc_noise_near_robot", t.ball_acc_noise_near_robot as f64),
+            ("tracker.gate_sigmas", t.gate_sigmas as f64),
+            ("tracker.robot_gate_min", t.robot_gate_min as f64),
+            ("tracker.ball_gate_min", t.ball_gate_min as f64),
+            ("tracker.kick_dv", t.kick_dv as f64),
+            ("tracker.kick_robot_distance", t.kick_robot_distance as f64),
+            ("tracker.kick_fit_tolerance", t.kick_fit_tolerance as f64),
+            ("tracker.chip_min_height", t.chip_min_height as f64),
+            ("game.ball_moved_distance", self.game.ball_moved_distance as f64),
+            ("game.free_kick_time", self.game.free_kick_time),
+            ("game.kickoff_time", self.game.kickoff_time),
+            ("game.stop_max_speed", self.game.stop_max_speed as f64),
+            ("game.stop_ball_distance", self.game.stop_ball_distance as f64),
+        ] {
+            check(v.is_finite() && v > 0.0, key, format!("must be a positive number, is {v}"));
+        }
         check(
-            p.margin >= 0.0,
-            "pass.margin",
-            format!("must be >= 0, is {}", p.margin),
+            t.vision_latency.is_finite() && (0.0..1.0).contains(&t.vision_latency),
+            "tracker.vision_latency",
+            format!("must be in [0, 1) s, is {}", t.vision_latency),
+        );
+        check(t.field_margin >= 0.0, "tracker.field_margin", format!("must be >= 0, is {}", t.field_margin));
+        check(
+            (0.0..=1.0).contains(&t.min_confidence),
+            "tracker.min_confidence",
+            format!("must be in [0, 1], is {}", t.min_confidence),
+        );
+        check(t.reinit_after >= 1, "tracker.reinit_after", "must be >= 1".into());
+        check(
+            (3..=20).contains(&t.kick_fit_samples),
+            "tracker.kick_fit_samples",
+            format!("must be 3..=20, is {}", t.kick_fit_samples),
         );
         errors
     }

@@ -12,5 +12,5 @@ pub mod io;
 pub mod physics;
 pub mod proto;
 pub mod world;
-// pub mod live; (enabled when world::tracker lands)
+pub mod live;
 pub mod pass;

@@ -22,6 +22,15 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The live team: vision and referee in, commands out over the configured radio.
+    Run {
+        /// Stop after this many seconds (default: until Ctrl-C).
+        #[arg(long)]
+        seconds: Option<f64>,
+        /// Our colour, overriding `team.color`.
+        #[arg(long)]
+        color: Option<tikitaka::config::TeamColor>,
+    },
     /// Print the effective configuration (defaults with --config files layered over them).
     Config,
     /// Inspect, record, replay and dump SSL log files.
@@ -30,6 +39,16 @@ enum Command {
     /// Inspect raw captures (u64 LE ns, u32 LE length, payload).
     #[command(subcommand)]
     Capture(tikitaka::cli::log::CaptureCommand),
+    /// Run the tracker over an SSL log or raw capture: merged frames and kicks (SI units).
+    Track {
+        file: PathBuf,
+        /// JSON lines (keys in docs/world.md) instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Our normalized frame (our goal at -x) instead of the vision frame.
+        #[arg(long)]
+        normalized: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -51,11 +70,26 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
-    let config = Config::load(&cli.config)?;
+    let mut config = Config::load(&cli.config)?;
     match cli.command {
+        Command::Run { seconds, color } => {
+            if let Some(c) = color {
+                config.team.color = c;
+            }
+            let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
+            runtime.block_on(async {
+                tokio::select! {
+                    r = tikitaka::live::run(config, seconds) => r,
+                    _ = tokio::signal::ctrl_c() => Ok(()),
+                }
+            })?
+        }
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
+        Command::Track { file, json, normalized } => {
+            tikitaka::cli::track::run(&file, json, normalized, &config)?
+        }
     }
     Ok(())
 }

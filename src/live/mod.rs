@@ -161,12 +161,12 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
                     let (p50, p99) = (stats.percentile(0.5), stats.percentile(0.99));
                     let bad_vision = vision_counters.lock().map(|c| c.bad).unwrap_or(0);
                     tracing::info!(
-                        "vision {:.0} frames/s (bad {}), tick p50 {:.2} ms p99 {:.2} ms, state {:?}{}, ours {} theirs {} ball {}",
+                        "vision {:.0} camera frames/s (bad {}), tick p50 {:.2} ms p99 {:.2} ms, state {}{}, ours {} theirs {} ball {}",
                         stats.frames as f64 / secs,
                         bad_vision,
                         p50,
                         p99,
-                        game.game().state,
+                        if saw_referee { format!("{:?}", game.game().state) } else { "free play (no referee)".into() },
                         if silent { " [NO VISION: robots stopped]" } else { "" },
                         world.ours.len(),
                         world.theirs.len(),
