@@ -68,7 +68,10 @@ pub struct TeamConfig {
 
 impl Default for TeamConfig {
     fn default() -> Self {
-        Self { color: TeamColor::Blue, side: SideChoice::Referee }
+        Self {
+            color: TeamColor::Blue,
+            side: SideChoice::Referee,
+        }
     }
 }
 
@@ -218,7 +221,10 @@ pub struct OpponentConfig {
 
 impl Default for OpponentConfig {
     fn default() -> Self {
-        Self { vel_max: 3.0, acc_max: 4.5 }
+        Self {
+            vel_max: 3.0,
+            acc_max: 4.5,
+        }
     }
 }
 
@@ -232,7 +238,11 @@ pub struct KickConfig {
 
 impl Default for KickConfig {
     fn default() -> Self {
-        Self { flat_max_speed: 6.5, min_speed: 0.5, chip_max_speed: 5.0 }
+        Self {
+            flat_max_speed: 6.5,
+            min_speed: 0.5,
+            chip_max_speed: 5.0,
+        }
     }
 }
 
@@ -332,13 +342,21 @@ impl Default for PassConfig {
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
     #[error("cannot read config file {file}: {source}")]
-    Read { file: PathBuf, source: std::io::Error },
+    Read {
+        file: PathBuf,
+        source: std::io::Error,
+    },
     /// Syntax errors, unknown keys, wrong types: toml's message carries line, column and key.
     #[error("in config file {file}: {message}")]
     Parse { file: String, message: String },
     /// A value out of its range.
     #[error("in config file {file}{line}: key `{key}`: {message}", line = line.map(|l| format!(", line {l}")).unwrap_or_default())]
-    Invalid { file: String, line: Option<usize>, key: String, message: String },
+    Invalid {
+        file: String,
+        line: Option<usize>,
+        key: String,
+        message: String,
+    },
 }
 
 /// One source of configuration text.
@@ -357,20 +375,31 @@ impl Config {
     pub fn load(files: &[PathBuf]) -> Result<Self, ConfigError> {
         let mut layers = Vec::new();
         for file in files {
-            let text = std::fs::read_to_string(file)
-                .map_err(|source| ConfigError::Read { file: file.clone(), source })?;
-            layers.push(Layer { name: file.display().to_string(), text });
+            let text = std::fs::read_to_string(file).map_err(|source| ConfigError::Read {
+                file: file.clone(),
+                source,
+            })?;
+            layers.push(Layer {
+                name: file.display().to_string(),
+                text,
+            });
         }
         Self::load_layers(layers)
     }
 
     /// Parses configuration text as if it were one file layered over the defaults (tests, scenes).
     pub fn from_toml_str(name: &str, text: &str) -> Result<Self, ConfigError> {
-        Self::load_layers(vec![Layer { name: name.into(), text: text.into() }])
+        Self::load_layers(vec![Layer {
+            name: name.into(),
+            text: text.into(),
+        }])
     }
 
     fn load_layers(extra: Vec<Layer>) -> Result<Self, ConfigError> {
-        let mut layers = vec![Layer { name: DEFAULT_NAME.into(), text: DEFAULT_TOML.into() }];
+        let mut layers = vec![Layer {
+            name: DEFAULT_NAME.into(),
+            text: DEFAULT_TOML.into(),
+        }];
         layers.extend(extra);
         let mut merged = toml::Table::new();
         for layer in &layers {
@@ -380,17 +409,28 @@ impl Config {
                 file: layer.name.clone(),
                 message: e.to_string(),
             })?;
-            let table: toml::Table = toml::from_str(&layer.text).map_err(|e| {
-                ConfigError::Parse { file: layer.name.clone(), message: e.to_string() }
-            })?;
+            let table: toml::Table =
+                toml::from_str(&layer.text).map_err(|e| ConfigError::Parse {
+                    file: layer.name.clone(),
+                    message: e.to_string(),
+                })?;
             merge_tables(&mut merged, table);
         }
-        let config: Config = merged.try_into().map_err(|e: toml::de::Error| {
-            ConfigError::Parse { file: "(merged layers)".into(), message: e.to_string() }
-        })?;
+        let config: Config =
+            merged
+                .try_into()
+                .map_err(|e: toml::de::Error| ConfigError::Parse {
+                    file: "(merged layers)".into(),
+                    message: e.to_string(),
+                })?;
         if let Some((key, message)) = config.validate().into_iter().next() {
             let (file, line) = locate_key(&layers, &key);
-            return Err(ConfigError::Invalid { file, line, key, message });
+            return Err(ConfigError::Invalid {
+                file,
+                line,
+                key,
+                message,
+            });
         }
         Ok(config)
     }
@@ -400,7 +440,10 @@ impl Config {
         let mut errors = Vec::new();
         let mut positive = |key: &str, v: f64| {
             if !(v.is_finite() && v > 0.0) {
-                errors.push((key.to_string(), format!("must be a positive number, is {v}")));
+                errors.push((
+                    key.to_string(),
+                    format!("must be a positive number, is {v}"),
+                ));
             }
         };
         positive("radio.rate_hz", self.radio.rate_hz);
@@ -458,7 +501,10 @@ impl Config {
         check(
             self.kick.flat_max_speed <= 6.5,
             "kick.flat_max_speed",
-            format!("the rules cap the ball at 6.5 m/s, is {}", self.kick.flat_max_speed),
+            format!(
+                "the rules cap the ball at 6.5 m/s, is {}",
+                self.kick.flat_max_speed
+            ),
         );
         check(
             self.kick.min_speed <= self.kick.flat_max_speed
@@ -467,7 +513,11 @@ impl Config {
             "must not exceed the flat and chip limits".into(),
         );
         let k = self.ball.k_switch;
-        check(k > 0.0 && k <= 1.0, "ball.k_switch", format!("must be in (0, 1], is {k}"));
+        check(
+            k > 0.0 && k <= 1.0,
+            "ball.k_switch",
+            format!("must be in (0, 1], is {k}"),
+        );
         let c = &self.ball.chip;
         check(
             c.angle_deg > 0.0 && c.angle_deg < 90.0,
@@ -479,7 +529,11 @@ impl Config {
             ("ball.chip.damping_xy_first_hop", c.damping_xy_first_hop),
             ("ball.chip.damping_xy_other_hops", c.damping_xy_other_hops),
         ] {
-            check((0.0..1.0).contains(&v), key, format!("must be in [0, 1), is {v}"));
+            check(
+                (0.0..1.0).contains(&v),
+                key,
+                format!("must be in [0, 1), is {v}"),
+            );
         }
         check(
             c.min_hop_height > 0.0,
@@ -487,19 +541,31 @@ impl Config {
             format!("must be > 0, is {}", c.min_hop_height),
         );
         let p = &self.pass;
-        check(!p.modes.is_empty(), "pass.modes", "needs at least one kick mode".into());
+        check(
+            !p.modes.is_empty(),
+            "pass.modes",
+            "needs at least one kick mode".into(),
+        );
         check(
             (1..=1024).contains(&p.directions),
             "pass.directions",
             format!("must be 1..=1024, is {}", p.directions),
         );
-        check((1..=256).contains(&p.speeds), "pass.speeds", format!("must be 1..=256, is {}", p.speeds));
+        check(
+            (1..=256).contains(&p.speeds),
+            "pass.speeds",
+            format!("must be 1..=256, is {}", p.speeds),
+        );
         check(
             (1..=32).contains(&p.max_robots),
             "pass.max_robots",
             format!("must be 1..=32, is {}", p.max_robots),
         );
-        check(p.margin >= 0.0, "pass.margin", format!("must be >= 0, is {}", p.margin));
+        check(
+            p.margin >= 0.0,
+            "pass.margin",
+            format!("must be >= 0, is {}", p.margin),
+        );
         errors
     }
 }
@@ -533,7 +599,10 @@ fn locate_key(layers: &[Layer], key: &str) -> (String, Option<usize>) {
             return (layer.name.clone(), Some(line));
         }
     }
-    (layers.last().map(|l| l.name.clone()).unwrap_or_default(), None)
+    (
+        layers.last().map(|l| l.name.clone()).unwrap_or_default(),
+        None,
+    )
 }
 
 /// 1-based line of `leaf = …` inside `[section]` (plain tables only, which is what our files use).
@@ -586,7 +655,11 @@ mod tests {
         let text_table: toml::Table = toml::from_str(DEFAULT_TOML).unwrap();
         fn keys(t: &toml::Table, prefix: &str, out: &mut Vec<String>) {
             for (k, v) in t {
-                let full = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                let full = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
                 match v {
                     toml::Value::Table(sub) => keys(sub, &full, out),
                     _ => out.push(full),
@@ -634,7 +707,11 @@ mod tests {
 
     #[test]
     fn shipped_profiles_load() {
-        for name in ["config/grsim.toml", "config/field.toml", "config/default.toml"] {
+        for name in [
+            "config/grsim.toml",
+            "config/field.toml",
+            "config/default.toml",
+        ] {
             Config::load(&[repo_path(name)]).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
         let g = Config::load(&[repo_path("config/grsim.toml")]).unwrap();
@@ -657,7 +734,10 @@ mod tests {
         let err = Config::from_toml_str("mine.toml", "\n[network]\nvision_port = \"ten\"\n")
             .unwrap_err()
             .to_string();
-        assert!(err.contains("mine.toml") && err.contains("vision_port"), "{err}");
+        assert!(
+            err.contains("mine.toml") && err.contains("vision_port"),
+            "{err}"
+        );
         assert!(err.contains("line 3"), "{err}");
     }
 

@@ -3,10 +3,12 @@
 //! The core (physics, world, pass, score, ai, sim) is sans-IO; `io` is the only module that
 //! touches bytes and sockets. See README.md and `../shared/design.md`.
 
-pub mod physics;
-pub mod proto;
+pub mod cli;
+pub mod command;
 pub mod config;
 pub mod geometry;
-pub mod command;
-pub mod world;
 pub mod pass;
+pub mod physics;
+pub mod proto;
+pub mod viz;
+pub mod world;

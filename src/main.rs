@@ -7,7 +7,11 @@ use std::process::ExitCode;
 use tikitaka::config::Config;
 
 #[derive(Parser)]
-#[command(name = "tikitaka", version, about = "RoboCup SSL team AI (feasible collaborative behaviour sets)")]
+#[command(
+    name = "tikitaka",
+    version,
+    about = "RoboCup SSL team AI (feasible collaborative behaviour sets)"
+)]
 struct Cli {
     /// Config files layered over config/default.toml, in order.
     #[arg(long, global = true)]
@@ -20,6 +24,56 @@ struct Cli {
 enum Command {
     /// Print the effective configuration (defaults with --config files layered over them).
     Config,
+    /// The feasible collaborative behaviour set of one scene: size, best CACOPs, time per sweep.
+    Sweep(SweepArgs),
+    /// Pictures: `heatmap feasible --scene FILE --out feasible.png` (the paper's Fig. 5).
+    Heatmap {
+        /// What to draw (only `feasible` so far).
+        #[arg(value_parser = ["feasible"])]
+        kind: String,
+        #[command(flatten)]
+        scene: SceneArgs,
+        #[arg(long, default_value = "feasible.png")]
+        out: PathBuf,
+    },
+}
+
+#[derive(clap::Args)]
+struct SceneArgs {
+    /// Scene file (TOML: ball, leader, robots).
+    #[arg(long, conflicts_with = "random", required_unless_present = "random")]
+    scene: Option<PathBuf>,
+    /// A reproducible random 11 v 11 scene.
+    #[arg(long)]
+    random: Option<u64>,
+}
+
+impl SceneArgs {
+    fn source(&self) -> tikitaka::cli::sweep::SceneSource {
+        use tikitaka::cli::sweep::SceneSource;
+        match (&self.scene, self.random) {
+            (Some(p), _) => SceneSource::File(p.clone()),
+            (None, seed) => SceneSource::Random(seed.unwrap_or(0)),
+        }
+    }
+}
+
+#[derive(clap::Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Backend (default: config pass.backend).
+    #[arg(long, value_parser = ["auto", "cpu", "gpu", "reference"])]
+    backend: Option<String>,
+    /// Sweeps to time.
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
+    /// Also run the reference on the same scene and print the speed ratio.
+    #[arg(long)]
+    compare_reference: bool,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 fn main() -> ExitCode {
@@ -44,6 +98,26 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     let config = Config::load(&cli.config)?;
     match cli.command {
         Command::Config => print!("{config}"),
+        Command::Sweep(a) => {
+            use tikitaka::config::SweepBackend as B;
+            let backend = a.backend.as_deref().map(|b| match b {
+                "cpu" => B::Cpu,
+                "gpu" => B::Gpu,
+                "reference" => B::Reference,
+                _ => B::Auto,
+            });
+            tikitaka::cli::sweep::sweep(
+                &a.scene.source(),
+                backend,
+                a.repeat,
+                a.compare_reference,
+                a.json,
+                &config,
+            )?
+        }
+        Command::Heatmap { scene, out, .. } => {
+            tikitaka::cli::sweep::heatmap_feasible(&scene.source(), &out, &config)?
+        }
     }
     Ok(())
 }

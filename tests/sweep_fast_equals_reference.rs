@@ -21,15 +21,23 @@ fn reduced_grid(c: &Config) -> ActionGrid {
 fn check(c: &Config, grid: &ActionGrid, scene: &Scene, what: &str) -> usize {
     let mut r = Sweeper::with_grid(c, SweepBackend::Reference, grid.clone());
     let mut f = Sweeper::with_grid(c, SweepBackend::Cpu, grid.clone());
-    let a = r.sweep_with_goalie(&scene.world, scene.leader, scene.goalie).unwrap();
-    let b = f.sweep_with_goalie(&scene.world, scene.leader, scene.goalie).unwrap();
+    let a = r
+        .sweep_with_goalie(&scene.world, scene.leader, scene.goalie)
+        .unwrap();
+    let b = f
+        .sweep_with_goalie(&scene.world, scene.leader, scene.goalie)
+        .unwrap();
     for (i, (x, y)) in a.outcomes.iter().zip(&b.outcomes).enumerate() {
         assert_eq!(x, y, "{what}: action {i} {:?}", grid.actions()[i]);
     }
     assert_eq!(a.digest(), b.digest(), "{what}");
     assert_eq!(a.cacops.len(), b.cacops.len(), "{what}");
     for (x, y) in a.cacops.iter().zip(&b.cacops) {
-        assert_eq!((x.action_index, x.receiver, x.k), (y.action_index, y.receiver, y.k), "{what}");
+        assert_eq!(
+            (x.action_index, x.receiver, x.k),
+            (y.action_index, y.receiver, y.k),
+            "{what}"
+        );
         for (u, v) in x.features.to_array().iter().zip(y.features.to_array()) {
             assert!((u - v).abs() <= 1e-4, "{what}: features {u} vs {v}");
         }
@@ -85,7 +93,8 @@ fn edge_case(seed: u64, field: Field) -> (Scene, &'static str) {
         6 => {
             // Robots exactly on axis-aligned lines through the ball, at rest.
             s.world.ours[4] = Robot::at_rest(s.world.ours[4].id, ball + Vec2::new(1.0, 0.0), 0.0);
-            s.world.theirs[5] = Robot::at_rest(s.world.theirs[5].id, ball + Vec2::new(0.0, 1.5), 0.0);
+            s.world.theirs[5] =
+                Robot::at_rest(s.world.theirs[5].id, ball + Vec2::new(0.0, 1.5), 0.0);
             "robots on axis lines"
         }
         _ => "random",
@@ -114,6 +123,11 @@ fn fast_path_equals_reference_on_full_grid() {
     let grid = ActionGrid::from_config(&c);
     for seed in [1000, 1001, 1002, 1005] {
         let (scene, name) = edge_case(seed, Field::default());
-        check(&c, &grid, &scene, &format!("full grid, seed {seed} ({name})"));
+        check(
+            &c,
+            &grid,
+            &scene,
+            &format!("full grid, seed {seed} ({name})"),
+        );
     }
 }

@@ -62,7 +62,11 @@ pub fn outcomes(frame: &Frame, actions: &[Action], speeds: usize) -> Vec<Outcome
                 for (o, a) in out.iter_mut().zip(acts) {
                     frame.sample(a, samples);
                     along.clear();
-                    along.extend(samples.iter().map(|s: &BallSample| (s.pos - frame.origin).dot(&a.dir)));
+                    along.extend(
+                        samples
+                            .iter()
+                            .map(|s: &BallSample| (s.pos - frame.origin).dot(&a.dir)),
+                    );
                     *o = Outcome {
                         ours: first_of_team(frame, samples, along, ours),
                         theirs: first_of_team(frame, samples, along, theirs),
@@ -83,8 +87,19 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
         let v_perp = u.x * r.vel.y - u.y * r.vel.x;
         let vcap = (r.vel.norm_squared() + r.vmax * r.vmax).sqrt();
         let t_perp = shrink(time_1d(-perp, v_perp, vcap, r.amax));
-        let k_min = if t_perp > 0.0 { (t_perp / frame.dt).ceil().min(u32::MAX as f32) as u32 } else { 0 };
-        let b = LineBound { robot: i, id: r.id, k_min, along: w.dot(&u), v_along: r.vel.dot(&u), vcap };
+        let k_min = if t_perp > 0.0 {
+            (t_perp / frame.dt).ceil().min(u32::MAX as f32) as u32
+        } else {
+            0
+        };
+        let b = LineBound {
+            robot: i,
+            id: r.id,
+            k_min,
+            along: w.dot(&u),
+            v_along: r.vel.dot(&u),
+            vcap,
+        };
         match r.team {
             Team::Ours => ours.push(b),
             Team::Theirs => theirs.push(b),
@@ -94,8 +109,152 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
     theirs.sort_unstable_by_key(|b| (b.k_min, b.id));
 }
 
+/// Exactly `time_2d_lower_bound(..) <= tk && time_2d(..) <= tk` (the acceptance test of
+/// `physics::intercept`), usually without finishing the α search.
+#[inline]
+fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> bool {
+    if time_2d_lower_bound(p0, v, p1, vmax, amax) > tk {
+        return false;
+    }
+    match alpha_decides(p1 - p0, v, vmax, amax, tk) {
+        Some(x) => x,
+        None => time_2d(p0, v, p1, vmax, amax) <= tk,
+    }
+}
+
+/// Whether `time_2d` (displacement `d`, start velocity `v`) is ≤ `tk`, decided as early as
+/// possible inside a step-for-step copy of the α search of `physics::bangbang::solve_alpha`
+/// (same seed, same Illinois steps, same stopping rules). `None`: the special cases with an
+/// idle axis, left to `time_2d` itself.
+///
+/// * `time_2d` returns the best max(Tx, Ty) over the split values c it visits, so once the
+///   best so far is ≤ tk the answer is yes (bit for bit the same numbers).
+/// * Tx is non-increasing and Ty non-decreasing in c, so for visited c₁ ≤ c₂ every c has
+///   max(Tx(c), Ty(c)) ≥ min(Tx(c₂), Ty(c₁)); with c₁ = c₂ any visited c gives min(Tx, Ty).
+///   Once such a bound (shrunk by the slack) exceeds tk the answer is no.
+///
+/// The seed is near the crossing, so one or two iterations decide almost every call. A test
+/// (fast == reference) keeps this copy equal to the physics code.
+#[inline]
+fn alpha_decides(d: Vec2, v: Vec2, vmax: f32, amax: f32, tk: f32) -> Option<bool> {
+    let x_idle = d.x == 0.0 && v.x == 0.0;
+    let y_idle = d.y == 0.0 && v.y == 0.0;
+    if x_idle || y_idle {
+        return None;
+    }
+    let k = 0.5 / amax;
+    let e = Vec2::new(d.x - v.x * v.x.abs() * k, d.y - v.y * v.y.abs() * k);
+    let en = e.norm();
+    let mut c = if en > 0.0 { e.x.abs() / en } else { 0.5 };
+    c = c.clamp(1e-3, 1.0 - 1e-6);
+    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    let (mut g_lo, mut g_hi) = (f32::NAN, f32::NAN);
+    let mut last_side = 0i8;
+    let mut best_t = f32::INFINITY;
+    // Ty at the highest visited c below the crossing, Tx at the lowest above it.
+    let (mut ty_lo, mut tx_hi) = (0.0f32, 0.0f32);
+    let mut lower = 0.0f32;
+    for _ in 0..ALPHA_MAX_ITER {
+        let s = (1.0 - c * c).max(0.0).sqrt();
+        let tx = time_1d(d.x, v.x, vmax * c, amax * c);
+        let ty = time_1d(d.y, v.y, vmax * s, amax * s);
+        let t = tx.max(ty);
+        if t < best_t {
+            best_t = t;
+        }
+        if best_t <= tk {
+            return Some(true);
+        }
+        lower = lower.max(tx.min(ty));
+        let g = tx - ty;
+        if g.abs() <= ALPHA_TOL {
+            break;
+        }
+        if g > 0.0 {
+            lo = c;
+            g_lo = g;
+            ty_lo = ty;
+            if last_side > 0 {
+                g_hi *= 0.5;
+            }
+            last_side = 1;
+        } else {
+            hi = c;
+            g_hi = g;
+            tx_hi = tx;
+            if last_side < 0 {
+                g_lo *= 0.5;
+            }
+            last_side = -1;
+        }
+        if lo > 0.0 && hi < 1.0 {
+            lower = lower.max(tx_hi.min(ty_lo));
+        }
+        if shrink(lower) > tk {
+            return Some(false);
+        }
+        if hi - lo < 1e-7 {
+            break;
+        }
+        let mut next = if g_lo.is_finite() && g_hi.is_finite() {
+            lo + g_lo * (hi - lo) / (g_lo - g_hi)
+        } else {
+            let (kx, ky) = (tx * c, ty * s);
+            kx / (kx * kx + ky * ky).sqrt()
+        };
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        c = next;
+    }
+    Some(best_t <= tk)
+}
+
+/// The α search's limits (as in `physics::bangbang`).
+const ALPHA_TOL: f32 = 1e-4;
+const ALPHA_MAX_ITER: usize = 40;
+
+/// Steps per block of the block bound.
+const BLOCK: usize = 8;
+
+/// The first accepted step of `robot` in `start..end`.
+#[inline]
+fn scan(
+    frame: &Frame,
+    samples: &[BallSample],
+    along: &[f32],
+    b: &LineBound,
+    r: &super::frame::SweepRobot,
+    start: usize,
+    end: usize,
+) -> Option<Hit> {
+    for k in start..end {
+        let s = &samples[k];
+        if !s.reachable {
+            continue;
+        }
+        let tk = k as f32 * frame.dt;
+        if shrink(time_1d(along[k] - b.along, b.v_along, b.vcap, r.amax)) > tk {
+            continue;
+        }
+        if reaches_by(r.pos, r.vel, s.pos, r.vmax, r.amax, tk) {
+            return Some(Hit {
+                id: b.id,
+                k: k as u32,
+                point: s.pos,
+            });
+        }
+    }
+    None
+}
+
 /// The team's first interceptor (earliest step, then lowest id) by branch and bound.
-fn first_of_team(frame: &Frame, samples: &[BallSample], along: &[f32], team: &[LineBound]) -> Option<Hit> {
+fn first_of_team(
+    frame: &Frame,
+    samples: &[BallSample],
+    along: &[f32],
+    team: &[LineBound],
+) -> Option<Hit> {
     let n = samples.len();
     if n == 0 {
         return None;
@@ -117,36 +276,57 @@ fn first_of_team(frame: &Frame, samples: &[BallSample], along: &[f32], team: &[L
         let start = b.k_min as usize;
         let end = (bound.min(n as u64)) as usize; // exclusive
         let mut found = None;
-        for k in start..end {
-            let s = &samples[k];
-            if !s.reachable {
+        // Where the robot would stop along the line if it braked now: time_1d is smallest
+        // there and grows on both sides, so over a block of samples (along-line distances
+        // s_lo..s_hi, monotone in k) the bound is smallest at the clamp of this point.
+        let x_stop = b.along + b.v_along * b.v_along.abs() / (2.0 * r.amax);
+        let mut k = start;
+        while k < end {
+            let block_end = (k + BLOCK).min(end);
+            let (s_lo, s_hi) = (
+                along[k].min(along[block_end - 1]),
+                along[k].max(along[block_end - 1]),
+            );
+            let x = x_stop.clamp(s_lo, s_hi);
+            let t_last = (block_end - 1) as f32 * dt;
+            if shrink(time_1d(x - b.along, b.v_along, b.vcap, r.amax)) > t_last {
+                k = block_end;
                 continue;
             }
-            let tk = k as f32 * dt;
-            if shrink(time_1d(along[k] - b.along, b.v_along, b.vcap, r.amax)) > tk {
-                continue;
-            }
-            if time_2d_lower_bound(r.pos, r.vel, s.pos, r.vmax, r.amax) > tk {
-                continue;
-            }
-            if time_2d(r.pos, r.vel, s.pos, r.vmax, r.amax) <= tk {
-                found = Some(Hit { id: b.id, k: k as u32, point: s.pos });
+            if let Some(h) = scan(frame, samples, along, b, r, k, block_end) {
+                found = Some(h);
                 break;
             }
+            k = block_end;
         }
         if found.is_none() && bound >= n as u64 {
             // Every path step is ruled out: the ball at rest may still be reached (the
             // definition in physics::intercept).
             let last = samples[n - 1];
             if last.at_rest && last.reachable {
-                let t = time_2d(r.pos, r.vel, last.pos, r.vmax, r.amax);
-                let k_rest = (n - 1) as u32;
-                let mut k = ((t / dt).ceil() as u32).max(k_rest);
-                if (k as f32) * dt < t {
-                    k = k.saturating_add(1);
-                }
-                if (k as u64) < bound {
-                    found = Some(Hit { id: b.id, k, point: last.pos });
+                // k·dt ≥ T, so T > (bound − 1)·dt already loses.
+                let hopeless = bound != u64::MAX
+                    && alpha_decides(
+                        last.pos - r.pos,
+                        r.vel,
+                        r.vmax,
+                        r.amax,
+                        (bound - 1) as f32 * dt,
+                    ) == Some(false);
+                if !hopeless {
+                    let t = time_2d(r.pos, r.vel, last.pos, r.vmax, r.amax);
+                    let k_rest = (n - 1) as u32;
+                    let mut k = ((t / dt).ceil() as u32).max(k_rest);
+                    if (k as f32) * dt < t {
+                        k = k.saturating_add(1);
+                    }
+                    if (k as u64) < bound {
+                        found = Some(Hit {
+                            id: b.id,
+                            k,
+                            point: last.pos,
+                        });
+                    }
                 }
             }
         }

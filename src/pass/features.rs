@@ -135,8 +135,12 @@ impl FeatureContext {
     pub fn compute(&self, f: &FeatureInput) -> Features {
         let goal = self.field.their_goal();
         let diag = 2.0 * self.field.half_length.hypot(self.field.half_width);
-        let (open, total) =
-            open_goal_angle(f.point, self.field.their_posts(), &self.opponents, self.block_radius);
+        let (open, total) = open_goal_angle(
+            f.point,
+            self.field.their_posts(),
+            &self.opponents,
+            self.block_radius,
+        );
         let margin = match f.opponent_time {
             Some(t) => ((t - f.receive_time).max(0.0) / MARGIN_SCALE).min(1.0),
             None => 1.0,
@@ -250,7 +254,11 @@ mod tests {
         // Goal 1.8 m wide at x = 6: seen from (4, 0) under 2 atan(0.9 / 2).
         let f = ctx(vec![]).compute(&input(Vec2::new(4.0, 0.0), Vec2::new(1.0, 0.0)));
         let want = 2.0 * (0.9f32 / 2.0).atan();
-        assert!((f.open_angle * PI - want).abs() < 1e-5, "{}", f.open_angle * PI);
+        assert!(
+            (f.open_angle * PI - want).abs() < 1e-5,
+            "{}",
+            f.open_angle * PI
+        );
         assert!((f.open_fraction - 1.0).abs() < 1e-6);
         assert!((f.goal_distance - 2.0 / 15.0).abs() < 1e-6);
         assert!((f.receive_time - 0.2).abs() < 1e-6);
@@ -266,7 +274,11 @@ mod tests {
         let total = 2.0 * (0.9f32 / 2.0).atan();
         let f = ctx(vec![Vec2::new(5.0, 0.0)]).compute(&input(p, Vec2::new(1.0, 0.0)));
         let want = total - 2.0 * (r / 1.0).asin();
-        assert!((f.open_angle * PI - want).abs() < 1e-5, "{} vs {want}", f.open_angle * PI);
+        assert!(
+            (f.open_angle * PI - want).abs() < 1e-5,
+            "{} vs {want}",
+            f.open_angle * PI
+        );
         let f = ctx(vec![Vec2::new(3.0, 0.0)]).compute(&input(p, Vec2::new(1.0, 0.0)));
         assert!((f.open_angle * PI - total).abs() < 1e-5);
         // Close in front: the disc covers the whole goal.
@@ -277,7 +289,11 @@ mod tests {
         let f = ctx(vec![Vec2::new(5.0, 0.0), Vec2::new(5.0, 0.01)])
             .compute(&input(p, Vec2::new(1.0, 0.0)));
         let want2 = total - ((r / 1.0).asin() + (0.01f32.atan() + (r / 1.00005f32).asin()));
-        assert!((f.open_angle * PI - want2).abs() < 1e-4, "{} vs {want2}", f.open_angle * PI);
+        assert!(
+            (f.open_angle * PI - want2).abs() < 1e-4,
+            "{} vs {want2}",
+            f.open_angle * PI
+        );
     }
 
     #[test]

@@ -89,14 +89,18 @@ impl Frame {
             }
         };
         let mut robots: Vec<SweepRobot> = Vec::new();
-        let ours = world.ours.iter().filter(|r| r.id != leader).map(|r| SweepRobot {
-            team: Team::Ours,
-            id: r.id,
-            pos: r.pos,
-            vel: r.vel,
-            vmax: config.robot.vel_max,
-            amax: config.robot.acc_max,
-        });
+        let ours = world
+            .ours
+            .iter()
+            .filter(|r| r.id != leader)
+            .map(|r| SweepRobot {
+                team: Team::Ours,
+                id: r.id,
+                pos: r.pos,
+                vel: r.vel,
+                vmax: config.robot.vel_max,
+                amax: config.robot.acc_max,
+            });
         let theirs = world.theirs.iter().map(|r| SweepRobot {
             team: Team::Theirs,
             id: r.id,
@@ -105,13 +109,16 @@ impl Frame {
             vmax: config.opponent.vel_max,
             amax: config.opponent.acc_max,
         });
-        robots.extend(ours.chain(theirs).filter(|r| {
-            r.pos.iter().chain(r.vel.iter()).all(|x| x.is_finite())
-        }));
+        robots.extend(
+            ours.chain(theirs)
+                .filter(|r| r.pos.iter().chain(r.vel.iter()).all(|x| x.is_finite())),
+        );
         let max = config.pass.max_robots as usize;
         if robots.len() > max {
             robots.sort_by(|a, b| {
-                (a.pos - origin).norm_squared().total_cmp(&(b.pos - origin).norm_squared())
+                (a.pos - origin)
+                    .norm_squared()
+                    .total_cmp(&(b.pos - origin).norm_squared())
             });
             robots.truncate(max);
         }
@@ -125,7 +132,10 @@ impl Frame {
             leader,
             goalie,
             field,
-            bounds: FieldBounds { half_length: field.half_length, half_width: field.half_width },
+            bounds: FieldBounds {
+                half_length: field.half_length,
+                half_width: field.half_width,
+            },
             ball: ball_params(config),
             dt: config.pass.dt,
             robot_height: config.robot.height,
@@ -143,12 +153,17 @@ impl Frame {
     /// The ball of `action` kicked from the origin.
     pub fn ball_of(&self, action: &Action) -> KickedBall {
         match action.mode {
-            KickMode::Flat => {
-                KickedBall::Flat(StraightBall::kicked(&self.ball, self.origin, action.dir * action.speed))
-            }
-            KickMode::Chip => {
-                KickedBall::Chip(ChipBall::kicked(&self.ball, self.origin, action.dir, action.speed))
-            }
+            KickMode::Flat => KickedBall::Flat(StraightBall::kicked(
+                &self.ball,
+                self.origin,
+                action.dir * action.speed,
+            )),
+            KickMode::Chip => KickedBall::Chip(ChipBall::kicked(
+                &self.ball,
+                self.origin,
+                action.dir,
+                action.speed,
+            )),
         }
     }
 
@@ -305,7 +320,13 @@ mod tests {
 
     #[test]
     fn ties_go_to_the_lower_id() {
-        let h = |id, k| Some(Hit { id, k, point: Vec2::zeros() });
+        let h = |id, k| {
+            Some(Hit {
+                id,
+                k,
+                point: Vec2::zeros(),
+            })
+        };
         assert_eq!(earlier(h(5, 3), h(2, 3)).unwrap().id, 2);
         assert_eq!(earlier(h(5, 2), h(2, 3)).unwrap().id, 5);
         assert_eq!(earlier(None, h(2, 3)).unwrap().id, 2);

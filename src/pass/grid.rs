@@ -38,7 +38,9 @@ pub fn speeds_between(min: f32, max: f32, n: u32) -> Vec<f32> {
     if n <= 1 {
         return vec![max];
     }
-    (0..n).map(|j| min + (max - min) * j as f32 / (n - 1) as f32).collect()
+    (0..n)
+        .map(|j| min + (max - min) * j as f32 / (n - 1) as f32)
+        .collect()
 }
 
 impl ActionGrid {
@@ -85,7 +87,12 @@ impl ActionGrid {
                 }
             }
         }
-        Self { modes: modes.to_vec(), directions, speeds, actions }
+        Self {
+            modes: modes.to_vec(),
+            directions,
+            speeds,
+            actions,
+        }
     }
 
     pub fn actions(&self) -> &[Action] {

@@ -133,7 +133,13 @@ impl Sweeper {
                 }
             },
         };
-        Self { config: config.clone(), grid, backend, gpu, gpu_unavailable: why }
+        Self {
+            config: config.clone(),
+            grid,
+            backend,
+            gpu,
+            gpu_unavailable: why,
+        }
     }
 
     pub fn backend(&self) -> Backend {
@@ -177,7 +183,11 @@ impl Sweeper {
             backend: self.backend,
             outcomes,
             cacops,
-            timings: Timings { outcomes_ms: ms(t0, t1), judge_ms: ms(t1, t2), total_ms: ms(t0, t2) },
+            timings: Timings {
+                outcomes_ms: ms(t0, t1),
+                judge_ms: ms(t1, t2),
+                total_ms: ms(t0, t2),
+            },
         })
     }
 }

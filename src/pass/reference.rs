@@ -20,7 +20,11 @@ pub fn outcomes(frame: &Frame, actions: &[Action]) -> Vec<Outcome> {
                 let Some(i) = intercept(samples, frame.dt, r.pos, r.vel, r.vmax, r.amax) else {
                     continue;
                 };
-                let hit = Some(Hit { id: r.id, k: i.k, point: i.point });
+                let hit = Some(Hit {
+                    id: r.id,
+                    k: i.k,
+                    point: i.point,
+                });
                 match r.team {
                     Team::Ours => out.ours = earlier(out.ours, hit),
                     Team::Theirs => out.theirs = earlier(out.theirs, hit),

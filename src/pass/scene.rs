@@ -82,14 +82,22 @@ impl Scene {
             };
             let all = [r.pos[0], r.pos[1], r.vel[0], r.vel[1], r.orientation];
             if all.iter().any(|x| !x.is_finite()) {
-                bail!("in scene file {name}: robot {:?} {} has a non-finite value", r.team, r.id);
+                bail!(
+                    "in scene file {name}: robot {:?} {} has a non-finite value",
+                    r.team,
+                    r.id
+                );
             }
             let list = match r.team {
                 Team::Ours => &mut world.ours,
                 Team::Theirs => &mut world.theirs,
             };
             if list.iter().any(|x| x.id == r.id) {
-                bail!("in scene file {name}: robot {:?} {} appears twice", r.team, r.id);
+                bail!(
+                    "in scene file {name}: robot {:?} {} appears twice",
+                    r.team,
+                    r.id
+                );
             }
             list.push(robot);
         }
@@ -99,9 +107,16 @@ impl Scene {
         world.ours.sort_by_key(|r| r.id);
         world.theirs.sort_by_key(|r| r.id);
         if world.our_robot(f.leader).is_none() {
-            bail!("in scene file {name}: leader {} is not one of our robots", f.leader);
+            bail!(
+                "in scene file {name}: leader {} is not one of our robots",
+                f.leader
+            );
         }
-        Ok(Self { world, leader: f.leader, goalie: f.goalie })
+        Ok(Self {
+            world,
+            leader: f.leader,
+            goalie: f.goalie,
+        })
     }
 
     pub fn load(path: &Path, field: Field) -> anyhow::Result<Self> {
@@ -139,14 +154,24 @@ impl Scene {
                 } else {
                     speed * Vec2::new(a.cos(), a.sin())
                 };
-                let r = Robot { id, pos, vel, orientation: a, angular_vel: 0.0 };
+                let r = Robot {
+                    id,
+                    pos,
+                    vel,
+                    orientation: a,
+                    angular_vel: 0.0,
+                };
                 match team {
                     Team::Ours => world.ours.push(r),
                     Team::Theirs => world.theirs.push(r),
                 }
             }
         }
-        Self { world, leader: 1, goalie: Some(0) }
+        Self {
+            world,
+            leader: 1,
+            goalie: Some(0),
+        }
     }
 
     /// The scene as TOML (the format [`Self::from_toml_str`] reads).
@@ -190,11 +215,19 @@ mod tests {
 
     #[test]
     fn bad_scenes_name_the_problem() {
-        let e = Scene::from_toml_str("s.toml", "leader = 3\n[ball]\npos = [0.0, 0.0]\n", Field::default())
-            .unwrap_err();
+        let e = Scene::from_toml_str(
+            "s.toml",
+            "leader = 3\n[ball]\npos = [0.0, 0.0]\n",
+            Field::default(),
+        )
+        .unwrap_err();
         assert!(format!("{e:#}").contains("leader 3"), "{e:#}");
-        let e = Scene::from_toml_str("s.toml", "leader = 3\n[bal]\npos = [0.0, 0.0]\n", Field::default())
-            .unwrap_err();
+        let e = Scene::from_toml_str(
+            "s.toml",
+            "leader = 3\n[bal]\npos = [0.0, 0.0]\n",
+            Field::default(),
+        )
+        .unwrap_err();
         assert!(format!("{e:#}").contains("s.toml"), "{e:#}");
     }
 }

@@ -1,0 +1,3 @@
+//! Pictures: bitmap plots drawn with plotters (no system font libraries needed).
+
+pub mod feasible;
