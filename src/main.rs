@@ -74,6 +74,9 @@ struct SweepArgs {
     /// One JSON object instead of text.
     #[arg(long)]
     json: bool,
+    /// Also write the scene as TOML to this file (e.g. to keep a --random scene).
+    #[arg(long)]
+    save_scene: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -106,6 +109,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 "reference" => B::Reference,
                 _ => B::Auto,
             });
+            if let Some(p) = &a.save_scene {
+                tikitaka::cli::sweep::save_scene(&a.scene.source(), p, &config)?;
+            }
             tikitaka::cli::sweep::sweep(
                 &a.scene.source(),
                 backend,

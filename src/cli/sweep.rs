@@ -23,6 +23,12 @@ pub fn load_scene(source: &SceneSource, config: &Config) -> anyhow::Result<Scene
     }
 }
 
+/// Writes the scene as TOML.
+pub fn save_scene(source: &SceneSource, out: &Path, config: &Config) -> anyhow::Result<()> {
+    let scene = load_scene(source, config)?;
+    std::fs::write(out, scene.to_toml()).with_context(|| format!("cannot write {}", out.display()))
+}
+
 /// Median and minimum of a list of times.
 fn median_min(ms: &mut [f64]) -> (f64, f64) {
     ms.sort_by(|a, b| a.total_cmp(b));
