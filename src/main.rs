@@ -1,5 +1,6 @@
 //! The `tikitaka` command line: one binary for the live team, the embedded simulator, the
-//! tools that read league files, and the measurements.
+//! tools that read league files, and the measurements. Each subcommand's handler lives in
+//! `tikitaka::cli::*` (or `tikitaka::live`); this file only parses and dispatches.
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -49,6 +50,59 @@ enum Command {
         #[arg(long)]
         normalized: bool,
     },
+    /// The feasible collaborative behaviour set of one scene: size, best CACOPs, time per sweep.
+    Sweep(SweepArgs),
+    /// Pictures: `heatmap feasible --scene FILE --out feasible.png` (the paper's Fig. 5).
+    Heatmap {
+        /// What to draw (only `feasible` so far).
+        #[arg(value_parser = ["feasible"])]
+        kind: String,
+        #[command(flatten)]
+        scene: SceneArgs,
+        #[arg(long, default_value = "feasible.png")]
+        out: PathBuf,
+    },
+}
+
+#[derive(clap::Args)]
+struct SceneArgs {
+    /// Scene file (TOML: ball, leader, robots).
+    #[arg(long, conflicts_with = "random", required_unless_present = "random")]
+    scene: Option<PathBuf>,
+    /// A reproducible random 11 v 11 scene.
+    #[arg(long)]
+    random: Option<u64>,
+}
+
+impl SceneArgs {
+    fn source(&self) -> tikitaka::cli::sweep::SceneSource {
+        use tikitaka::cli::sweep::SceneSource;
+        match (&self.scene, self.random) {
+            (Some(p), _) => SceneSource::File(p.clone()),
+            (None, seed) => SceneSource::Random(seed.unwrap_or(0)),
+        }
+    }
+}
+
+#[derive(clap::Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Backend (default: config pass.backend).
+    #[arg(long, value_parser = ["auto", "cpu", "gpu", "reference"])]
+    backend: Option<String>,
+    /// Sweeps to time.
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
+    /// Also run the reference on the same scene and print the speed ratio.
+    #[arg(long)]
+    compare_reference: bool,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Also write the scene as TOML to this file (e.g. to keep a --random scene).
+    #[arg(long)]
+    save_scene: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -89,6 +143,29 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
         Command::Track { file, json, normalized } => {
             tikitaka::cli::track::run(&file, json, normalized, &config)?
+        }
+        Command::Sweep(a) => {
+            use tikitaka::config::SweepBackend as B;
+            let backend = a.backend.as_deref().map(|b| match b {
+                "cpu" => B::Cpu,
+                "gpu" => B::Gpu,
+                "reference" => B::Reference,
+                _ => B::Auto,
+            });
+            if let Some(p) = &a.save_scene {
+                tikitaka::cli::sweep::save_scene(&a.scene.source(), p, &config)?;
+            }
+            tikitaka::cli::sweep::sweep(
+                &a.scene.source(),
+                backend,
+                a.repeat,
+                a.compare_reference,
+                a.json,
+                &config,
+            )?
+        }
+        Command::Heatmap { scene, out, .. } => {
+            tikitaka::cli::sweep::heatmap_feasible(&scene.source(), &out, &config)?
         }
     }
     Ok(())
