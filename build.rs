@@ -19,7 +19,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Messages that the JSON dump (`log dump`) and tests print.
     config.type_attribute(".", "#[derive(serde::Serialize)]");
     // `google.protobuf.Any` (prost-types) has no serde support; nobody reads these fields.
-    for field in [".RobotFeedback.custom", ".RobotSpecs.custom", ".RealismConfig.custom"] {
+    for field in [
+        ".RobotFeedback.custom",
+        ".RobotSpecs.custom",
+        ".RealismConfig.custom",
+    ] {
         config.field_attribute(field, "#[serde(skip)]");
     }
     config.compile_fds(descriptors)?;

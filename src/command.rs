@@ -30,7 +30,13 @@ pub struct RobotCommand {
 impl RobotCommand {
     /// Stand still, kicker and dribbler off.
     pub fn stop(id: u32) -> Self {
-        Self { id, vel: Vec2::zeros(), angular: 0.0, kick: None, dribbler: 0.0 }
+        Self {
+            id,
+            vel: Vec2::zeros(),
+            angular: 0.0,
+            kick: None,
+            dribbler: 0.0,
+        }
     }
 }
 
@@ -43,6 +49,8 @@ pub struct Commands {
 impl Commands {
     /// Every robot stopped: HALT, or vision lost.
     pub fn stop_all(ids: impl IntoIterator<Item = u32>) -> Self {
-        Self { robots: ids.into_iter().map(RobotCommand::stop).collect() }
+        Self {
+            robots: ids.into_iter().map(RobotCommand::stop).collect(),
+        }
     }
 }

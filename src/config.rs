@@ -29,6 +29,7 @@ pub struct Config {
     pub kick: KickConfig,
     pub ball: BallConfig,
     pub pass: PassConfig,
+    pub sim: SimConfig,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -68,7 +69,10 @@ pub struct TeamConfig {
 
 impl Default for TeamConfig {
     fn default() -> Self {
-        Self { color: TeamColor::Blue, side: SideChoice::Referee }
+        Self {
+            color: TeamColor::Blue,
+            side: SideChoice::Referee,
+        }
     }
 }
 
@@ -218,7 +222,10 @@ pub struct OpponentConfig {
 
 impl Default for OpponentConfig {
     fn default() -> Self {
-        Self { vel_max: 3.0, acc_max: 4.5 }
+        Self {
+            vel_max: 3.0,
+            acc_max: 4.5,
+        }
     }
 }
 
@@ -232,7 +239,11 @@ pub struct KickConfig {
 
 impl Default for KickConfig {
     fn default() -> Self {
-        Self { flat_max_speed: 6.5, min_speed: 0.5, chip_max_speed: 5.0 }
+        Self {
+            flat_max_speed: 6.5,
+            min_speed: 0.5,
+            chip_max_speed: 5.0,
+        }
     }
 }
 
@@ -328,17 +339,238 @@ impl Default for PassConfig {
     }
 }
 
+/// The embedded simulator (`tikitaka sim`, `tikitaka match`): its physics, vision and the
+/// automatic game controller. Defaults follow grSim's default configuration, so what works
+/// here works there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimConfig {
+    pub division: Division,
+    pub seed: u64,
+    pub step_hz: u32,
+    pub tick_hz: u32,
+    pub vel_max: f32,
+    pub acc_max: f32,
+    pub vel_max_w: f32,
+    pub acc_max_w: f32,
+    pub kick_max_speed: f32,
+    pub kick_efficiency: f32,
+    pub kick_speed_noise: f32,
+    pub kick_angle_noise: f32,
+    pub dribble_max_speed: f32,
+    pub dribble_max_turn: f32,
+    pub ball_radius: f32,
+    pub ball_robot_restitution: f32,
+    pub ball_wall_restitution: f32,
+    pub vision: SimVisionConfig,
+    pub referee: SimRefereeConfig,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            division: Division::A,
+            seed: 1,
+            step_hz: 120,
+            tick_hz: 60,
+            vel_max: 5.0,
+            acc_max: 4.0,
+            vel_max_w: 20.0,
+            acc_max_w: 50.0,
+            kick_max_speed: 10.0,
+            kick_efficiency: 0.97,
+            kick_speed_noise: 0.01,
+            kick_angle_noise: 0.005,
+            dribble_max_speed: 2.0,
+            dribble_max_turn: 8.0,
+            ball_radius: 0.0215,
+            ball_robot_restitution: 0.5,
+            ball_wall_restitution: 0.6,
+            vision: SimVisionConfig::default(),
+            referee: SimRefereeConfig::default(),
+        }
+    }
+}
+
+/// What the simulated SSL-Vision sends.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimVisionConfig {
+    pub cameras: u32,
+    pub overlap: f32,
+    pub geometry_every: u32,
+    pub pos_noise: f32,
+    pub angle_noise: f32,
+    pub drop_rate: f32,
+    pub latency: f32,
+}
+
+impl Default for SimVisionConfig {
+    fn default() -> Self {
+        Self {
+            cameras: 4,
+            overlap: 0.2,
+            geometry_every: 30,
+            pos_noise: 0.0,
+            angle_noise: 0.0,
+            drop_rate: 0.0,
+            latency: 0.0,
+        }
+    }
+}
+
+/// The automatic game controller that referees self-play.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimRefereeConfig {
+    pub half_seconds: f32,
+    pub half_time_seconds: f32,
+    pub prepare_seconds: f32,
+    pub stop_seconds: f32,
+    pub placement_seconds: f32,
+    pub free_kick_seconds: f32,
+    pub no_progress_seconds: f32,
+    pub keeper_hold_seconds: f32,
+    pub grace_seconds: f32,
+    pub send_referee: bool,
+}
+
+impl Default for SimRefereeConfig {
+    fn default() -> Self {
+        Self {
+            half_seconds: 300.0,
+            half_time_seconds: 10.0,
+            prepare_seconds: 3.0,
+            stop_seconds: 2.0,
+            placement_seconds: 30.0,
+            free_kick_seconds: 10.0,
+            no_progress_seconds: 10.0,
+            keeper_hold_seconds: 10.0,
+            grace_seconds: 2.0,
+            send_referee: true,
+        }
+    }
+}
+
+impl SimConfig {
+    fn validate(&self) -> Vec<(String, String)> {
+        let mut errors = Vec::new();
+        let mut check = |ok: bool, key: &str, message: String| {
+            if !ok {
+                errors.push((format!("sim.{key}"), message));
+            }
+        };
+        for (k, v) in [
+            ("vel_max", self.vel_max),
+            ("acc_max", self.acc_max),
+            ("vel_max_w", self.vel_max_w),
+            ("acc_max_w", self.acc_max_w),
+            ("kick_max_speed", self.kick_max_speed),
+            ("kick_efficiency", self.kick_efficiency),
+            ("dribble_max_speed", self.dribble_max_speed),
+            ("dribble_max_turn", self.dribble_max_turn),
+            ("ball_radius", self.ball_radius),
+            ("referee.half_seconds", self.referee.half_seconds),
+            ("referee.placement_seconds", self.referee.placement_seconds),
+            ("referee.free_kick_seconds", self.referee.free_kick_seconds),
+            (
+                "referee.no_progress_seconds",
+                self.referee.no_progress_seconds,
+            ),
+            (
+                "referee.keeper_hold_seconds",
+                self.referee.keeper_hold_seconds,
+            ),
+        ] {
+            check(
+                v.is_finite() && v > 0.0,
+                k,
+                format!("must be a positive number, is {v}"),
+            );
+        }
+        for (k, v) in [
+            ("referee.half_time_seconds", self.referee.half_time_seconds),
+            ("referee.prepare_seconds", self.referee.prepare_seconds),
+            ("referee.stop_seconds", self.referee.stop_seconds),
+            ("referee.grace_seconds", self.referee.grace_seconds),
+            ("kick_speed_noise", self.kick_speed_noise),
+            ("kick_angle_noise", self.kick_angle_noise),
+            ("vision.overlap", self.vision.overlap),
+            ("vision.pos_noise", self.vision.pos_noise),
+            ("vision.angle_noise", self.vision.angle_noise),
+            ("vision.latency", self.vision.latency),
+        ] {
+            check(
+                v.is_finite() && v >= 0.0,
+                k,
+                format!("must be >= 0, is {v}"),
+            );
+        }
+        check(
+            self.kick_efficiency <= 1.0,
+            "kick_efficiency",
+            format!("must be in (0, 1], is {}", self.kick_efficiency),
+        );
+        for (k, v) in [
+            ("ball_robot_restitution", self.ball_robot_restitution),
+            ("ball_wall_restitution", self.ball_wall_restitution),
+            ("vision.drop_rate", self.vision.drop_rate),
+        ] {
+            check(
+                (0.0..=1.0).contains(&v),
+                k,
+                format!("must be in [0, 1], is {v}"),
+            );
+        }
+        check(
+            (60..=10_000).contains(&self.step_hz),
+            "step_hz",
+            format!(
+                "must be 60..=10000 (a step of 1/60 s or smaller), is {}",
+                self.step_hz
+            ),
+        );
+        check(
+            self.tick_hz >= 1 && self.step_hz % self.tick_hz == 0,
+            "tick_hz",
+            format!(
+                "must divide step_hz ({}), is {}",
+                self.step_hz, self.tick_hz
+            ),
+        );
+        check(
+            matches!(self.vision.cameras, 1 | 2 | 4),
+            "vision.cameras",
+            format!("must be 1, 2 or 4, is {}", self.vision.cameras),
+        );
+        check(
+            self.vision.geometry_every >= 1,
+            "vision.geometry_every",
+            "must be >= 1".into(),
+        );
+        errors
+    }
+}
+
 /// A configuration error, naming where it comes from.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
     #[error("cannot read config file {file}: {source}")]
-    Read { file: PathBuf, source: std::io::Error },
+    Read {
+        file: PathBuf,
+        source: std::io::Error,
+    },
     /// Syntax errors, unknown keys, wrong types: toml's message carries line, column and key.
     #[error("in config file {file}: {message}")]
     Parse { file: String, message: String },
     /// A value out of its range.
     #[error("in config file {file}{line}: key `{key}`: {message}", line = line.map(|l| format!(", line {l}")).unwrap_or_default())]
-    Invalid { file: String, line: Option<usize>, key: String, message: String },
+    Invalid {
+        file: String,
+        line: Option<usize>,
+        key: String,
+        message: String,
+    },
 }
 
 /// One source of configuration text.
@@ -357,20 +589,31 @@ impl Config {
     pub fn load(files: &[PathBuf]) -> Result<Self, ConfigError> {
         let mut layers = Vec::new();
         for file in files {
-            let text = std::fs::read_to_string(file)
-                .map_err(|source| ConfigError::Read { file: file.clone(), source })?;
-            layers.push(Layer { name: file.display().to_string(), text });
+            let text = std::fs::read_to_string(file).map_err(|source| ConfigError::Read {
+                file: file.clone(),
+                source,
+            })?;
+            layers.push(Layer {
+                name: file.display().to_string(),
+                text,
+            });
         }
         Self::load_layers(layers)
     }
 
     /// Parses configuration text as if it were one file layered over the defaults (tests, scenes).
     pub fn from_toml_str(name: &str, text: &str) -> Result<Self, ConfigError> {
-        Self::load_layers(vec![Layer { name: name.into(), text: text.into() }])
+        Self::load_layers(vec![Layer {
+            name: name.into(),
+            text: text.into(),
+        }])
     }
 
     fn load_layers(extra: Vec<Layer>) -> Result<Self, ConfigError> {
-        let mut layers = vec![Layer { name: DEFAULT_NAME.into(), text: DEFAULT_TOML.into() }];
+        let mut layers = vec![Layer {
+            name: DEFAULT_NAME.into(),
+            text: DEFAULT_TOML.into(),
+        }];
         layers.extend(extra);
         let mut merged = toml::Table::new();
         for layer in &layers {
@@ -380,17 +623,28 @@ impl Config {
                 file: layer.name.clone(),
                 message: e.to_string(),
             })?;
-            let table: toml::Table = toml::from_str(&layer.text).map_err(|e| {
-                ConfigError::Parse { file: layer.name.clone(), message: e.to_string() }
-            })?;
+            let table: toml::Table =
+                toml::from_str(&layer.text).map_err(|e| ConfigError::Parse {
+                    file: layer.name.clone(),
+                    message: e.to_string(),
+                })?;
             merge_tables(&mut merged, table);
         }
-        let config: Config = merged.try_into().map_err(|e: toml::de::Error| {
-            ConfigError::Parse { file: "(merged layers)".into(), message: e.to_string() }
-        })?;
+        let config: Config =
+            merged
+                .try_into()
+                .map_err(|e: toml::de::Error| ConfigError::Parse {
+                    file: "(merged layers)".into(),
+                    message: e.to_string(),
+                })?;
         if let Some((key, message)) = config.validate().into_iter().next() {
             let (file, line) = locate_key(&layers, &key);
-            return Err(ConfigError::Invalid { file, line, key, message });
+            return Err(ConfigError::Invalid {
+                file,
+                line,
+                key,
+                message,
+            });
         }
         Ok(config)
     }
@@ -400,7 +654,10 @@ impl Config {
         let mut errors = Vec::new();
         let mut positive = |key: &str, v: f64| {
             if !(v.is_finite() && v > 0.0) {
-                errors.push((key.to_string(), format!("must be a positive number, is {v}")));
+                errors.push((
+                    key.to_string(),
+                    format!("must be a positive number, is {v}"),
+                ));
             }
         };
         positive("radio.rate_hz", self.radio.rate_hz);
@@ -458,7 +715,10 @@ impl Config {
         check(
             self.kick.flat_max_speed <= 6.5,
             "kick.flat_max_speed",
-            format!("the rules cap the ball at 6.5 m/s, is {}", self.kick.flat_max_speed),
+            format!(
+                "the rules cap the ball at 6.5 m/s, is {}",
+                self.kick.flat_max_speed
+            ),
         );
         check(
             self.kick.min_speed <= self.kick.flat_max_speed
@@ -467,7 +727,11 @@ impl Config {
             "must not exceed the flat and chip limits".into(),
         );
         let k = self.ball.k_switch;
-        check(k > 0.0 && k <= 1.0, "ball.k_switch", format!("must be in (0, 1], is {k}"));
+        check(
+            k > 0.0 && k <= 1.0,
+            "ball.k_switch",
+            format!("must be in (0, 1], is {k}"),
+        );
         let c = &self.ball.chip;
         check(
             c.angle_deg > 0.0 && c.angle_deg < 90.0,
@@ -479,7 +743,11 @@ impl Config {
             ("ball.chip.damping_xy_first_hop", c.damping_xy_first_hop),
             ("ball.chip.damping_xy_other_hops", c.damping_xy_other_hops),
         ] {
-            check((0.0..1.0).contains(&v), key, format!("must be in [0, 1), is {v}"));
+            check(
+                (0.0..1.0).contains(&v),
+                key,
+                format!("must be in [0, 1), is {v}"),
+            );
         }
         check(
             c.min_hop_height > 0.0,
@@ -487,19 +755,32 @@ impl Config {
             format!("must be > 0, is {}", c.min_hop_height),
         );
         let p = &self.pass;
-        check(!p.modes.is_empty(), "pass.modes", "needs at least one kick mode".into());
+        check(
+            !p.modes.is_empty(),
+            "pass.modes",
+            "needs at least one kick mode".into(),
+        );
         check(
             (1..=1024).contains(&p.directions),
             "pass.directions",
             format!("must be 1..=1024, is {}", p.directions),
         );
-        check((1..=256).contains(&p.speeds), "pass.speeds", format!("must be 1..=256, is {}", p.speeds));
+        check(
+            (1..=256).contains(&p.speeds),
+            "pass.speeds",
+            format!("must be 1..=256, is {}", p.speeds),
+        );
         check(
             (1..=32).contains(&p.max_robots),
             "pass.max_robots",
             format!("must be 1..=32, is {}", p.max_robots),
         );
-        check(p.margin >= 0.0, "pass.margin", format!("must be >= 0, is {}", p.margin));
+        check(
+            p.margin >= 0.0,
+            "pass.margin",
+            format!("must be >= 0, is {}", p.margin),
+        );
+        errors.extend(self.sim.validate());
         errors
     }
 }
@@ -533,7 +814,10 @@ fn locate_key(layers: &[Layer], key: &str) -> (String, Option<usize>) {
             return (layer.name.clone(), Some(line));
         }
     }
-    (layers.last().map(|l| l.name.clone()).unwrap_or_default(), None)
+    (
+        layers.last().map(|l| l.name.clone()).unwrap_or_default(),
+        None,
+    )
 }
 
 /// 1-based line of `leaf = …` inside `[section]` (plain tables only, which is what our files use).
@@ -586,7 +870,11 @@ mod tests {
         let text_table: toml::Table = toml::from_str(DEFAULT_TOML).unwrap();
         fn keys(t: &toml::Table, prefix: &str, out: &mut Vec<String>) {
             for (k, v) in t {
-                let full = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                let full = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
                 match v {
                     toml::Value::Table(sub) => keys(sub, &full, out),
                     _ => out.push(full),
@@ -634,7 +922,11 @@ mod tests {
 
     #[test]
     fn shipped_profiles_load() {
-        for name in ["config/grsim.toml", "config/field.toml", "config/default.toml"] {
+        for name in [
+            "config/grsim.toml",
+            "config/field.toml",
+            "config/default.toml",
+        ] {
             Config::load(&[repo_path(name)]).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
         let g = Config::load(&[repo_path("config/grsim.toml")]).unwrap();
@@ -657,7 +949,10 @@ mod tests {
         let err = Config::from_toml_str("mine.toml", "\n[network]\nvision_port = \"ten\"\n")
             .unwrap_err()
             .to_string();
-        assert!(err.contains("mine.toml") && err.contains("vision_port"), "{err}");
+        assert!(
+            err.contains("mine.toml") && err.contains("vision_port"),
+            "{err}"
+        );
         assert!(err.contains("line 3"), "{err}");
     }
 

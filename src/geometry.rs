@@ -76,8 +76,16 @@ impl Field {
         let mut f = Field {
             half_length: mm(g.field_length) / 2.0,
             half_width: mm(g.field_width) / 2.0,
-            goal_width: if g.goal_width > 0 { mm(g.goal_width) } else { fallback.goal_width },
-            goal_depth: if g.goal_depth > 0 { mm(g.goal_depth) } else { fallback.goal_depth },
+            goal_width: if g.goal_width > 0 {
+                mm(g.goal_width)
+            } else {
+                fallback.goal_width
+            },
+            goal_depth: if g.goal_depth > 0 {
+                mm(g.goal_depth)
+            } else {
+                fallback.goal_depth
+            },
             defense_depth: positive(g.penalty_area_depth)
                 .or(line_depth)
                 .unwrap_or(fallback.defense_depth),
@@ -89,7 +97,10 @@ impl Field {
                 .unwrap_or(fallback.penalty_mark_distance),
             center_circle_radius: positive(g.center_circle_radius)
                 .or_else(|| {
-                    g.field_arcs.iter().find(|a| a.radius > 0.0).map(|a| a.radius / 1000.0)
+                    g.field_arcs
+                        .iter()
+                        .find(|a| a.radius > 0.0)
+                        .map(|a| a.radius / 1000.0)
                 })
                 .unwrap_or(fallback.center_circle_radius),
         };
@@ -120,13 +131,19 @@ impl Field {
     /// The two posts of the goal we attack (y < 0 first).
     pub fn their_posts(&self) -> [Vec2; 2] {
         let hw = self.goal_width / 2.0;
-        [Vec2::new(self.half_length, -hw), Vec2::new(self.half_length, hw)]
+        [
+            Vec2::new(self.half_length, -hw),
+            Vec2::new(self.half_length, hw),
+        ]
     }
 
     /// The two posts of the goal we defend (y < 0 first).
     pub fn our_posts(&self) -> [Vec2; 2] {
         let hw = self.goal_width / 2.0;
-        [Vec2::new(-self.half_length, -hw), Vec2::new(-self.half_length, hw)]
+        [
+            Vec2::new(-self.half_length, -hw),
+            Vec2::new(-self.half_length, hw),
+        ]
     }
 
     /// Inside our defense area grown by `margin`.
@@ -183,7 +200,11 @@ fn penalty_from_lines(g: &SslGeometryFieldSize) -> (Option<f32>, Option<f32>) {
     let mut depth = None;
     let mut width = None;
     for l in &g.field_lines {
-        if is(l, SslFieldShapeType::LeftPenaltyStretch, "LeftPenaltyStretch") {
+        if is(
+            l,
+            SslFieldShapeType::LeftPenaltyStretch,
+            "LeftPenaltyStretch",
+        ) {
             // The stretch parallel to the goal line: its length is the width, its x the depth.
             width = Some((l.p1.y - l.p2.y).abs() / 1000.0);
             depth = Some((half_length - l.p1.x.abs()) / 1000.0);
@@ -220,8 +241,14 @@ mod tests {
     fn geometry_in_mm_becomes_metres_and_unset_areas_come_from_lines() {
         let stretch = SslFieldLineSegment {
             name: "LeftPenaltyStretch".into(),
-            p1: Vector2f { x: -3500.0, y: -1000.0 },
-            p2: Vector2f { x: -3500.0, y: 1000.0 },
+            p1: Vector2f {
+                x: -3500.0,
+                y: -1000.0,
+            },
+            p2: Vector2f {
+                x: -3500.0,
+                y: 1000.0,
+            },
             thickness: 10.0,
             r#type: None,
         };

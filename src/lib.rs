@@ -3,8 +3,9 @@
 //! The core (physics, world, pass, score, ai, sim) is sans-IO; `io` is the only module that
 //! touches bytes and sockets. See README.md and `../shared/design.md`.
 
-pub mod proto;
+pub mod command;
 pub mod config;
 pub mod geometry;
-pub mod command;
+pub mod proto;
+pub mod sim;
 pub mod world;

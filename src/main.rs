@@ -7,7 +7,11 @@ use std::process::ExitCode;
 use tikitaka::config::Config;
 
 #[derive(Parser)]
-#[command(name = "tikitaka", version, about = "RoboCup SSL team AI (feasible collaborative behaviour sets)")]
+#[command(
+    name = "tikitaka",
+    version,
+    about = "RoboCup SSL team AI (feasible collaborative behaviour sets)"
+)]
 struct Cli {
     /// Config files layered over config/default.toml, in order.
     #[arg(long, global = true)]
