@@ -473,20 +473,10 @@ impl SimConfig {
             ("referee.half_seconds", self.referee.half_seconds),
             ("referee.placement_seconds", self.referee.placement_seconds),
             ("referee.free_kick_seconds", self.referee.free_kick_seconds),
-            (
-                "referee.no_progress_seconds",
-                self.referee.no_progress_seconds,
-            ),
-            (
-                "referee.keeper_hold_seconds",
-                self.referee.keeper_hold_seconds,
-            ),
+            ("referee.no_progress_seconds", self.referee.no_progress_seconds),
+            ("referee.keeper_hold_seconds", self.referee.keeper_hold_seconds),
         ] {
-            check(
-                v.is_finite() && v > 0.0,
-                k,
-                format!("must be a positive number, is {v}"),
-            );
+            check(v.is_finite() && v > 0.0, k, format!("must be a positive number, is {v}"));
         }
         for (k, v) in [
             ("referee.half_time_seconds", self.referee.half_time_seconds),
@@ -500,11 +490,7 @@ impl SimConfig {
             ("vision.angle_noise", self.vision.angle_noise),
             ("vision.latency", self.vision.latency),
         ] {
-            check(
-                v.is_finite() && v >= 0.0,
-                k,
-                format!("must be >= 0, is {v}"),
-            );
+            check(v.is_finite() && v >= 0.0, k, format!("must be >= 0, is {v}"));
         }
         check(
             self.kick_efficiency <= 1.0,
@@ -516,27 +502,17 @@ impl SimConfig {
             ("ball_wall_restitution", self.ball_wall_restitution),
             ("vision.drop_rate", self.vision.drop_rate),
         ] {
-            check(
-                (0.0..=1.0).contains(&v),
-                k,
-                format!("must be in [0, 1], is {v}"),
-            );
+            check((0.0..=1.0).contains(&v), k, format!("must be in [0, 1], is {v}"));
         }
         check(
             (60..=10_000).contains(&self.step_hz),
             "step_hz",
-            format!(
-                "must be 60..=10000 (a step of 1/60 s or smaller), is {}",
-                self.step_hz
-            ),
+            format!("must be 60..=10000 (a step of 1/60 s or smaller), is {}", self.step_hz),
         );
         check(
             self.tick_hz >= 1 && self.step_hz % self.tick_hz == 0,
             "tick_hz",
-            format!(
-                "must divide step_hz ({}), is {}",
-                self.step_hz, self.tick_hz
-            ),
+            format!("must divide step_hz ({}), is {}", self.step_hz, self.tick_hz),
         );
         check(
             matches!(self.vision.cameras, 1 | 2 | 4),
@@ -782,6 +758,49 @@ impl Config {
         );
         errors.extend(self.sim.validate());
         errors
+    }
+}
+
+impl Config {
+    /// The ball model of `[ball]` for the physics code.
+    pub fn ball_params(&self) -> crate::physics::BallParams {
+        let b = &self.ball;
+        let c = &b.chip;
+        crate::physics::BallParams {
+            acc_slide: b.acc_slide,
+            acc_roll: b.acc_roll,
+            k_switch: b.k_switch,
+            stop_speed: b.stop_speed,
+            chip: crate::physics::ChipParams {
+                angle_deg: c.angle_deg,
+                damping_z: c.damping_z,
+                damping_xy_first_hop: c.damping_xy_first_hop,
+                damping_xy_other_hops: c.damping_xy_other_hops,
+                min_hop_height: c.min_hop_height,
+                gravity: c.gravity,
+            },
+        }
+    }
+
+    /// Our robots' motion limits (`[robot]`).
+    pub fn robot_limits(&self) -> crate::physics::RobotLimits {
+        let r = &self.robot;
+        crate::physics::RobotLimits {
+            vel_max: r.vel_max,
+            acc_max: r.acc_max,
+            vel_max_w: r.vel_max_w,
+            acc_max_w: r.acc_max_w,
+            radius: r.radius,
+        }
+    }
+
+    /// The motion limits we assume for opponents (`[opponent]`, rotation and size as ours).
+    pub fn opponent_limits(&self) -> crate::physics::RobotLimits {
+        crate::physics::RobotLimits {
+            vel_max: self.opponent.vel_max,
+            acc_max: self.opponent.acc_max,
+            ..self.robot_limits()
+        }
     }
 }
 

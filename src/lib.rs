@@ -3,9 +3,15 @@
 //! The core (physics, world, pass, score, ai, sim) is sans-IO; `io` is the only module that
 //! touches bytes and sockets. See README.md and `../shared/design.md`.
 
+pub mod ai;
+pub mod cli;
 pub mod command;
 pub mod config;
 pub mod geometry;
+pub mod io;
+pub mod physics;
 pub mod proto;
 pub mod sim;
 pub mod world;
+// pub mod live; (enabled when world::tracker lands)
+pub mod pass;

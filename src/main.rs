@@ -24,6 +24,12 @@ struct Cli {
 enum Command {
     /// Print the effective configuration (defaults with --config files layered over them).
     Config,
+    /// Inspect, record, replay and dump SSL log files.
+    #[command(subcommand)]
+    Log(tikitaka::cli::log::LogCommand),
+    /// Inspect raw captures (u64 LE ns, u32 LE length, payload).
+    #[command(subcommand)]
+    Capture(tikitaka::cli::log::CaptureCommand),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +54,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     let config = Config::load(&cli.config)?;
     match cli.command {
         Command::Config => print!("{config}"),
+        Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
+        Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
     }
     Ok(())
 }
