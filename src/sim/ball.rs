@@ -1,12 +1,12 @@
 //! The ball's free motion between contacts: the two-phase straight model on the ground (slide,
 //! then roll, then rest) and ballistic hops with fixed losses after a chip.
 //!
-//! Each step is advanced in closed form (constant deceleration within a phase, the phase switch
-//! found exactly), so the simulated ball follows the same curve the predictions use, whatever
-//! the step length; only contacts (robots, walls) interrupt it.
+//! Each step is advanced in closed form with the physics models (the phase switch found
+//! exactly), so the simulated ball follows the same curve the predictions use, whatever the
+//! step length; only contacts (robots, walls) interrupt it.
 
-use crate::config::BallConfig;
 use crate::geometry::Vec2;
+use crate::physics::{BallParams, StraightBall};
 
 /// The ball's full state in the simulator (global frame, SI).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,7 +35,7 @@ impl SimBall {
     }
 
     /// Kicked flat (or bounced): slides until `k_switch` of this speed, then rolls.
-    pub fn set_sliding(&mut self, vel: Vec2, params: &BallConfig) {
+    pub fn set_sliding(&mut self, vel: Vec2, params: &BallParams) {
         self.vel = vel;
         self.switch_speed = params.k_switch * vel.norm();
     }
@@ -55,7 +55,7 @@ impl SimBall {
     }
 
     /// Advances the free motion by `dt`.
-    pub fn advance(&mut self, dt: f32, params: &BallConfig) {
+    pub fn advance(&mut self, dt: f32, params: &BallParams) {
         if self.in_air() {
             self.advance_air(dt, params);
         } else {
@@ -63,36 +63,19 @@ impl SimBall {
         }
     }
 
-    fn advance_ground(&mut self, mut dt: f32, params: &BallConfig) {
-        let mut speed = self.vel.norm();
-        if speed <= params.stop_speed {
+    /// On the ground: the shared two-phase model (`physics::StraightBall`), restarted from the
+    /// current state, so the simulated ball is exactly what the predictions assume.
+    fn advance_ground(&mut self, dt: f32, params: &BallParams) {
+        if self.vel.norm() <= params.stop_speed {
             self.vel = Vec2::zeros();
             return;
         }
-        let dir = self.vel / speed;
-        let mut travelled = 0.0;
-        if speed > self.switch_speed {
-            // Sliding until the switch speed (exact time of the switch inside the step).
-            let t_switch = (speed - self.switch_speed) / params.acc_slide;
-            let t = t_switch.min(dt);
-            travelled += speed * t - 0.5 * params.acc_slide * t * t;
-            speed -= params.acc_slide * t;
-            dt -= t;
-        }
-        if dt > 0.0 {
-            let t_stop = speed / params.acc_roll;
-            let t = t_stop.min(dt);
-            travelled += speed * t - 0.5 * params.acc_roll * t * t;
-            speed -= params.acc_roll * t;
-        }
-        if speed <= params.stop_speed {
-            speed = 0.0;
-        }
-        self.pos += dir * travelled;
-        self.vel = dir * speed;
+        let seg = StraightBall::with_switch_speed(params, self.pos, self.vel, self.switch_speed);
+        self.pos = seg.pos(dt);
+        self.vel = seg.vel(dt);
     }
 
-    fn advance_air(&mut self, dt: f32, params: &BallConfig) {
+    fn advance_air(&mut self, dt: f32, params: &BallParams) {
         let g = params.chip.gravity;
         let t_land = (self.vz + (self.vz * self.vz + 2.0 * g * self.z.max(0.0)).sqrt()) / g;
         if t_land > dt {
@@ -127,7 +110,7 @@ impl SimBall {
 mod tests {
     use super::*;
 
-    fn run_until_rest(ball: &mut SimBall, dt: f32, params: &BallConfig) -> f32 {
+    fn run_until_rest(ball: &mut SimBall, dt: f32, params: &BallParams) -> f32 {
         let mut t = 0.0;
         while ball.vel.norm() > 0.0 || ball.in_air() {
             ball.advance(dt, params);
@@ -139,7 +122,7 @@ mod tests {
 
     #[test]
     fn two_phase_roll_matches_the_closed_form() {
-        let p = BallConfig::default();
+        let p = BallParams::default();
         let v0 = 4.0f32;
         let mut b = SimBall::at_rest(Vec2::zeros());
         b.set_sliding(Vec2::new(v0, 0.0), &p);
@@ -154,7 +137,7 @@ mod tests {
 
     #[test]
     fn step_length_does_not_change_the_path() {
-        let p = BallConfig::default();
+        let p = BallParams::default();
         let mut a = SimBall::at_rest(Vec2::zeros());
         a.set_sliding(Vec2::new(2.0, 1.0), &p);
         let mut b = a;
@@ -169,7 +152,7 @@ mod tests {
 
     #[test]
     fn chip_hops_lose_height_and_end_rolling() {
-        let p = BallConfig::default();
+        let p = BallParams::default();
         let mut b = SimBall::at_rest(Vec2::zeros());
         let a = p.chip.angle_deg.to_radians();
         b.vel = Vec2::new(3.0 * a.cos(), 0.0);

@@ -9,8 +9,9 @@
 use super::ball::SimBall;
 use super::shapes::{Contact, Segment, robot_contact, rotate};
 use crate::command::Kick;
-use crate::config::{BallConfig, Config, Division, KickMode, SimConfig, TeamColor};
+use crate::config::{Config, Division, KickMode, SimConfig, TeamColor};
 use crate::geometry::{Field, Vec2};
+use crate::physics::BallParams;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -64,7 +65,7 @@ pub struct Body {
 pub struct SimWorld {
     pub field: Field,
     pub cfg: SimConfig,
-    pub ball_cfg: BallConfig,
+    pub ball_params: BallParams,
     pub body: Body,
     pub robots: Vec<SimRobot>,
     pub ball: SimBall,
@@ -124,7 +125,7 @@ impl SimWorld {
         Self {
             field,
             cfg: config.sim.clone(),
-            ball_cfg: config.ball.clone(),
+            ball_params: config.ball_params(),
             body: Body {
                 radius: config.robot.radius,
                 height: config.robot.height,
@@ -336,10 +337,10 @@ impl SimWorld {
             KickMode::Flat => {
                 self.ball.z = 0.0;
                 self.ball.vz = 0.0;
-                self.ball.set_sliding(dir * speed, &self.ball_cfg);
+                self.ball.set_sliding(dir * speed, &self.ball_params);
             }
             KickMode::Chip => {
-                let a = self.ball_cfg.chip.angle_deg.to_radians();
+                let a = self.ball_params.chip.angle_deg.to_radians();
                 self.ball.set_rolling(dir * speed * a.cos());
                 self.ball.vz = speed * a.sin();
             }
@@ -364,7 +365,7 @@ impl SimWorld {
         let n = ((reach / 0.02).ceil() as u32).clamp(1, 16);
         let sub = dt / n as f32;
         for _ in 0..n {
-            self.ball.advance(sub, &self.ball_cfg);
+            self.ball.advance(sub, &self.ball_params);
             self.ball_contacts();
         }
     }
@@ -428,7 +429,7 @@ impl SimWorld {
             if self.ball.in_air() {
                 self.ball.vel = v;
             } else {
-                self.ball.set_sliding(v, &self.ball_cfg);
+                self.ball.set_sliding(v, &self.ball_params);
             }
         }
     }
