@@ -30,6 +30,8 @@ enum Command {
     /// Inspect raw captures (u64 LE ns, u32 LE length, payload).
     #[command(subcommand)]
     Capture(tikitaka::cli::log::CaptureCommand),
+    /// Play a whole match in the embedded simulator and print the result.
+    Match(tikitaka::cli::match_::MatchArgs),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +58,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
+        Command::Match(a) => tikitaka::cli::match_::run(&a, &config)?,
     }
     Ok(())
 }

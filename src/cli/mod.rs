@@ -3,6 +3,7 @@
 //! can call the handlers directly.
 
 pub mod log;
+pub mod match_;
 
 use std::net::{Ipv4Addr, SocketAddrV4};
 

@@ -2,5 +2,10 @@
 //! as fast as the CPU allows) or as a grSim-compatible network server.
 
 pub mod ball;
+pub mod baseline;
+pub mod match_runner;
+pub mod referee;
 pub mod shapes;
+pub mod team;
+pub mod vision;
 pub mod world;

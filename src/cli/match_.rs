@@ -1,0 +1,148 @@
+//! `tikitaka match`: a whole match in the embedded simulator, in-process, with its result.
+
+use crate::config::{Config, TeamColor};
+use crate::io::FileSink;
+use crate::io::logfile::{LogError, LogWriter};
+use crate::sim::match_runner::{MatchReport, MatchRunner, Recorder, TeamFigures};
+use crate::sim::team;
+use anyhow::Context as _;
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct MatchArgs {
+    /// Playing time of the match (simulated seconds, two halves; breaks come on top).
+    #[arg(long, default_value_t = 600.0)]
+    pub seconds: f64,
+    /// Seed of every random draw [config: sim.seed].
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Play at wall-clock speed instead of as fast as possible.
+    #[arg(long)]
+    pub realtime: bool,
+    /// Blue team AI: "ai" or "baseline".
+    #[arg(long, default_value = "ai")]
+    pub blue: String,
+    /// Yellow team AI: "ai" or "baseline".
+    #[arg(long, default_value = "baseline")]
+    pub yellow: String,
+    /// Record vision and referee messages into an SSL log file (.gz compresses it).
+    #[arg(long, value_name = "FILE.log")]
+    pub record: Option<PathBuf>,
+    /// Print the result as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Plays the match and returns its report.
+pub fn play(args: &MatchArgs, config: &Config) -> anyhow::Result<MatchReport> {
+    anyhow::ensure!(
+        args.seconds.is_finite() && args.seconds > 0.0,
+        "--seconds must be positive, is {}",
+        args.seconds
+    );
+    let mut config = config.clone();
+    config.sim.referee.half_seconds = (args.seconds / 2.0) as f32;
+    let seed = args.seed.unwrap_or(config.sim.seed);
+    let blue = team::create(&args.blue, TeamColor::Blue, &config).map_err(anyhow::Error::msg)?;
+    let yellow =
+        team::create(&args.yellow, TeamColor::Yellow, &config).map_err(anyhow::Error::msg)?;
+    let mut runner: MatchRunner<FileSink> = MatchRunner::new(&config, seed, blue, yellow);
+    if let Some(path) = &args.record {
+        let writer = LogWriter::create(path, true)
+            .with_context(|| format!("cannot create log file {}", path.display()))?;
+        runner = runner.with_recorder(&config, seed, Recorder::new(writer));
+    }
+    let r = &config.sim.referee;
+    // Two halves, the break, and room for the stoppage that ends each half.
+    let limit = args.seconds
+        + (r.half_time_seconds + 4.0 * (r.stop_seconds + r.prepare_seconds)) as f64
+        + 60.0;
+    let report = runner
+        .run(limit, args.realtime)
+        .context("while recording the match")?;
+    if let Some(rec) = runner.take_recorder() {
+        let path = args
+            .record
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default();
+        rec.finish()
+            .and_then(|f| {
+                f.close()
+                    .map_err(|source| LogError::Io { offset: 0, source })
+            })
+            .with_context(|| format!("cannot finish log file {path}"))?;
+    }
+    Ok(report)
+}
+
+/// `tikitaka match`: plays and prints the result.
+pub fn run(args: &MatchArgs, config: &Config) -> anyhow::Result<()> {
+    let report = play(args, config)?;
+    if args.json {
+        println!("{}", serde_json::to_string(&json(&report))?);
+    } else {
+        print!("{}", text(&report));
+    }
+    Ok(())
+}
+
+/// The `--json` object.
+pub fn json(r: &MatchReport) -> serde_json::Value {
+    let fouls =
+        |t: &TeamFigures| serde_json::json!({ "total": t.fouls, "by_kind": t.fouls_by_kind });
+    let play_time = r.blue.possession_seconds + r.yellow.possession_seconds;
+    let share = |t: &TeamFigures| {
+        if play_time > 0.0 {
+            t.possession_seconds / play_time
+        } else {
+            0.0
+        }
+    };
+    serde_json::json!({
+        "score": { "blue": r.blue.goals, "yellow": r.yellow.goals },
+        "shots": { "blue": r.blue.shots, "yellow": r.yellow.shots },
+        "passes": { "blue": r.blue.passes, "yellow": r.yellow.passes },
+        "possession": { "blue": share(&r.blue), "yellow": share(&r.yellow) },
+        "fouls": { "blue": fouls(&r.blue), "yellow": fouls(&r.yellow) },
+        "teams": { "blue": r.blue_ai, "yellow": r.yellow_ai },
+        "referee_events": r.referee_events,
+        "sim_seconds": r.sim_seconds,
+        "wall_seconds": r.wall_seconds,
+        "speedup": r.speedup,
+    })
+}
+
+fn text(r: &MatchReport) -> String {
+    let play_time = (r.blue.possession_seconds + r.yellow.possession_seconds).max(1e-9);
+    let mut s = format!(
+        "blue ({}) {} : {} yellow ({})\n",
+        r.blue_ai, r.blue.goals, r.yellow.goals, r.yellow_ai
+    );
+    for (name, t) in [("blue", &r.blue), ("yellow", &r.yellow)] {
+        let kinds: Vec<String> = t
+            .fouls_by_kind
+            .iter()
+            .filter(|(_, n)| **n > 0)
+            .map(|(k, n)| format!("{k} {n}"))
+            .collect();
+        s += &format!(
+            "{name:>6}: shots {}, passes {}/{} completed, possession {:.0} %, fouls {}{}\n",
+            t.shots,
+            t.passes.completed,
+            t.passes.attempted,
+            100.0 * t.possession_seconds / play_time,
+            t.fouls,
+            if kinds.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", kinds.join(", "))
+            }
+        );
+    }
+    s += &format!(
+        "{:.0} s simulated in {:.2} s: {:.0}x real time\n",
+        r.sim_seconds, r.wall_seconds, r.speedup
+    );
+    s
+}

@@ -1,0 +1,341 @@
+//! Whole matches in-process: the simulator, the game controller and two team AIs, as fast as
+//! the CPU allows (or in real time), with statistics and an optional SSL log recording.
+//!
+//! Each tick (1 / `tick_hz`): the referee message and each team's view (its normalized frame)
+//! go to the team AIs, their commands go to the robots, the physics steps `step_hz / tick_hz`
+//! times, then the game controller judges the new state and the statistics are updated.
+
+use super::referee::{EPOCH_US, FoulKind, GameController, RefAction, RefEventKind, team_index};
+use super::team::{TeamAi, apply_commands, team_view};
+use super::vision::{Timed, VisionSim};
+use super::world::{SimWorld, WorldEvent, robots_per_team};
+use crate::config::{Config, TeamColor};
+use crate::geometry::Vec2;
+use crate::io::logfile::{LogError, LogWriter, MessageType};
+use crate::proto::Referee;
+use crate::proto::referee::Command;
+use crate::world::World;
+use prost::Message;
+use std::collections::BTreeMap;
+use std::io::Write;
+
+/// What a team's AI sees: the simulator's ground truth (fast default), or what a tracker
+/// makes of the simulated vision packets.
+pub trait Perception {
+    /// `packets` are this tick's vision packets (global frame, mm), `truth` the ground truth in
+    /// the team's frame (for perceptions that only add noise or delay).
+    fn perceive(&mut self, packets: &[Timed], truth: &World, referee: &Referee) -> World;
+}
+
+/// Passes the ground truth through.
+pub struct GroundTruth;
+
+impl Perception for GroundTruth {
+    fn perceive(&mut self, _packets: &[Timed], truth: &World, _referee: &Referee) -> World {
+        truth.clone()
+    }
+}
+
+/// One team in a match.
+pub struct Player {
+    pub color: TeamColor,
+    pub ai: Box<dyn TeamAi>,
+    pub perception: Box<dyn Perception>,
+}
+
+impl Player {
+    pub fn new(color: TeamColor, ai: Box<dyn TeamAi>) -> Self {
+        Self {
+            color,
+            ai,
+            perception: Box::new(GroundTruth),
+        }
+    }
+}
+
+/// Per-team figures of a match.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct PassCount {
+    pub attempted: u32,
+    pub completed: u32,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct TeamFigures {
+    pub goals: u32,
+    pub shots: u32,
+    pub passes: PassCount,
+    pub fouls: u32,
+    pub fouls_by_kind: BTreeMap<&'static str, u32>,
+    /// Seconds of ball-in-play time this team touched the ball last.
+    pub possession_seconds: f64,
+}
+
+/// Shot and pass bookkeeping from the world's kick and touch events.
+#[derive(Default)]
+struct Stats {
+    teams: [TeamFigures; 2],
+    /// A pass on its way: who kicked it.
+    pass_in_flight: Option<(TeamColor, u32)>,
+    last_touch: Option<(TeamColor, u32)>,
+}
+
+impl Stats {
+    fn on_events(&mut self, events: &[WorldEvent], world: &SimWorld, gc: &GameController) {
+        for e in events {
+            match *e {
+                WorldEvent::Kick { team, id, dir, .. } => {
+                    self.pass_in_flight = None;
+                    let ti = team_index(team);
+                    if is_shot(world, gc, team, world.ball.pos, dir) {
+                        self.teams[ti].shots += 1;
+                    } else {
+                        self.teams[ti].passes.attempted += 1;
+                        self.pass_in_flight = Some((team, id));
+                    }
+                }
+                WorldEvent::Touch { team, id } => {
+                    if let Some((kt, kid)) = self.pass_in_flight {
+                        if (kt, kid) != (team, id) {
+                            if kt == team {
+                                self.teams[team_index(team)].passes.completed += 1;
+                            }
+                            self.pass_in_flight = None;
+                        }
+                    }
+                    self.last_touch = Some((team, id));
+                }
+            }
+        }
+    }
+}
+
+/// Whether a kick from `from` along `dir` heads into the goal `team` attacks.
+fn is_shot(world: &SimWorld, gc: &GameController, team: TeamColor, from: Vec2, dir: Vec2) -> bool {
+    let f = world.field;
+    let goal_x = if gc.on_positive_half(team) {
+        -f.half_length
+    } else {
+        f.half_length
+    };
+    if dir.x * (goal_x - from.x) <= 0.0 {
+        return false;
+    }
+    let t = (goal_x - from.x) / dir.x;
+    (from.y + dir.y * t).abs() <= f.goal_width / 2.0 + 0.1
+}
+
+/// Where the match goes as an SSL log.
+pub struct Recorder<W: Write> {
+    writer: LogWriter<W>,
+}
+
+impl<W: Write> Recorder<W> {
+    pub fn new(writer: LogWriter<W>) -> Self {
+        Self { writer }
+    }
+
+    fn ns(time: f64) -> i64 {
+        (EPOCH_US as i64) * 1000 + (time * 1e9).round() as i64
+    }
+
+    fn vision(&mut self, packets: &[Timed]) -> Result<(), LogError> {
+        for p in packets {
+            self.writer.write(
+                Self::ns(p.time),
+                MessageType::Vision,
+                &p.packet.encode_to_vec(),
+            )?;
+        }
+        Ok(())
+    }
+
+    fn referee(&mut self, time: f64, msg: &Referee) -> Result<(), LogError> {
+        self.writer
+            .write(Self::ns(time), MessageType::Referee, &msg.encode_to_vec())
+    }
+
+    pub fn finish(self) -> Result<W, LogError> {
+        self.writer.finish()
+    }
+}
+
+/// The outcome of a match.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct MatchReport {
+    pub blue: TeamFigures,
+    pub yellow: TeamFigures,
+    pub blue_ai: String,
+    pub yellow_ai: String,
+    pub sim_seconds: f64,
+    pub wall_seconds: f64,
+    pub speedup: f64,
+    pub referee_events: usize,
+}
+
+pub struct MatchRunner<W: Write> {
+    pub world: SimWorld,
+    pub gc: GameController,
+    players: [Player; 2],
+    stats: Stats,
+    vision: Option<VisionSim>,
+    recorder: Option<Recorder<W>>,
+    steps_per_tick: u32,
+    tick_dt: f64,
+}
+
+impl<W: Write> MatchRunner<W> {
+    /// A match between `blue` and `yellow`; the game controller's halves are `config`'s.
+    pub fn new(config: &Config, seed: u64, blue: Box<dyn TeamAi>, yellow: Box<dyn TeamAi>) -> Self {
+        let world = SimWorld::new(config, seed);
+        let n = robots_per_team(config.sim.division) as usize;
+        let mut gc = GameController::new(
+            &config.sim.referee,
+            world.field,
+            n,
+            config.sim.ball_radius,
+            world.body.radius,
+        );
+        gc.set_can_place_ball(TeamColor::Blue, blue.can_place_ball());
+        gc.set_can_place_ball(TeamColor::Yellow, yellow.can_place_ball());
+        Self {
+            steps_per_tick: config.sim.step_hz / config.sim.tick_hz,
+            tick_dt: 1.0 / config.sim.tick_hz as f64,
+            world,
+            gc,
+            players: [
+                Player::new(TeamColor::Blue, blue),
+                Player::new(TeamColor::Yellow, yellow),
+            ],
+            stats: Stats::default(),
+            vision: None,
+            recorder: None,
+        }
+    }
+
+    /// Generates vision packets every tick (for recording or a vision-fed perception).
+    pub fn with_vision(mut self, config: &Config, seed: u64) -> Self {
+        self.vision = Some(VisionSim::new(
+            &config.sim.vision,
+            &self.world.field,
+            &self.world.ball_params,
+            seed,
+        ));
+        self
+    }
+
+    /// Records vision and referee messages (turns vision on).
+    pub fn with_recorder(mut self, config: &Config, seed: u64, recorder: Recorder<W>) -> Self {
+        if self.vision.is_none() {
+            self = self.with_vision(config, seed);
+        }
+        self.recorder = Some(recorder);
+        self
+    }
+
+    /// Replaces what `color` sees (e.g. a tracker fed with the vision packets; turns vision on
+    /// with `with_vision`).
+    pub fn set_perception(&mut self, color: TeamColor, perception: Box<dyn Perception>) {
+        self.players[team_index(color)].perception = perception;
+    }
+
+    /// One tick: teams decide, physics steps, the referee judges.
+    pub fn tick(&mut self) -> Result<(), LogError> {
+        let referee = self.gc.message();
+        let packets = match self.vision.as_mut() {
+            Some(v) => v.capture(&self.world),
+            None => Vec::new(),
+        };
+        if let Some(r) = self.recorder.as_mut() {
+            r.vision(&packets)?;
+            r.referee(self.world.time, &referee)?;
+        }
+        for p in &mut self.players {
+            let positive = self.gc.on_positive_half(p.color);
+            let truth = team_view(&self.world, p.color, positive);
+            let view = p.perception.perceive(&packets, &truth, &referee);
+            let commands = p.ai.tick(&view, &referee);
+            apply_commands(&mut self.world, p.color, positive, &commands);
+        }
+        let mut events = Vec::new();
+        for _ in 0..self.steps_per_tick {
+            self.world.step();
+            events.extend(self.world.take_events());
+        }
+        self.stats.on_events(&events, &self.world, &self.gc);
+        for action in self.gc.update(&self.world, &events) {
+            match action {
+                RefAction::PlaceBall(p) => self.world.teleport_ball(p, Vec2::zeros()),
+            }
+        }
+        if self.gc.ball_in_play() {
+            if let Some((team, _)) = self.stats.last_touch {
+                self.stats.teams[team_index(team)].possession_seconds += self.tick_dt;
+            }
+        }
+        if self.gc.command() == Command::Stop {
+            self.stats.pass_in_flight = None;
+        }
+        Ok(())
+    }
+
+    /// Plays until the game controller ends the match (or `max_seconds` of simulated time),
+    /// sleeping between ticks when `realtime`.
+    pub fn run(&mut self, max_seconds: f64, realtime: bool) -> Result<MatchReport, LogError> {
+        let start = std::time::Instant::now();
+        while !self.gc.is_over() && self.world.time < max_seconds {
+            self.tick()?;
+            if realtime {
+                let ahead = self.world.time - start.elapsed().as_secs_f64();
+                if ahead > 0.0 {
+                    std::thread::sleep(std::time::Duration::from_secs_f64(ahead));
+                }
+            }
+        }
+        // A last referee message with the final state.
+        let last = self.gc.message();
+        if let Some(r) = self.recorder.as_mut() {
+            r.referee(self.world.time, &last)?;
+        }
+        let wall = start.elapsed().as_secs_f64();
+        Ok(self.report(wall))
+    }
+
+    pub fn take_recorder(&mut self) -> Option<Recorder<W>> {
+        self.recorder.take()
+    }
+
+    fn report(&self, wall: f64) -> MatchReport {
+        let mut teams = self.stats.teams.clone();
+        for (i, color) in [TeamColor::Blue, TeamColor::Yellow].into_iter().enumerate() {
+            teams[i].goals = self.gc.score(color);
+            teams[i].fouls = self.gc.fouls(color);
+            for k in FoulKind::ALL {
+                teams[i].fouls_by_kind.insert(k.name(), 0);
+            }
+        }
+        for e in &self.gc.events {
+            if let RefEventKind::Foul { team, kind, .. } = e.kind {
+                *teams[team_index(team)]
+                    .fouls_by_kind
+                    .entry(kind.name())
+                    .or_default() += 1;
+            }
+        }
+        let [blue, yellow] = teams;
+        MatchReport {
+            blue,
+            yellow,
+            blue_ai: self.players[0].ai.name().to_string(),
+            yellow_ai: self.players[1].ai.name().to_string(),
+            sim_seconds: self.world.time,
+            wall_seconds: wall,
+            speedup: if wall > 0.0 {
+                self.world.time / wall
+            } else {
+                f64::INFINITY
+            },
+            referee_events: self.gc.events.len(),
+        }
+    }
+}
