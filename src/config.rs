@@ -31,6 +31,7 @@ pub struct Config {
     pub pass: PassConfig,
     pub tracker: TrackerConfig,
     pub game: GameConfig,
+    pub sim: SimConfig,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -424,6 +425,195 @@ impl Default for GameConfig {
     }
 }
 
+/// The embedded simulator (`tikitaka sim`, `tikitaka match`): its physics, vision and the
+/// automatic game controller. Defaults follow grSim's default configuration, so what works
+/// here works there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimConfig {
+    pub division: Division,
+    pub seed: u64,
+    pub step_hz: u32,
+    pub tick_hz: u32,
+    pub vel_max: f32,
+    pub acc_max: f32,
+    pub vel_max_w: f32,
+    pub acc_max_w: f32,
+    pub kick_max_speed: f32,
+    pub kick_efficiency: f32,
+    pub kick_speed_noise: f32,
+    pub kick_angle_noise: f32,
+    pub dribble_max_speed: f32,
+    pub dribble_max_turn: f32,
+    pub ball_radius: f32,
+    pub ball_robot_restitution: f32,
+    pub ball_wall_restitution: f32,
+    pub vision: SimVisionConfig,
+    pub referee: SimRefereeConfig,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            division: Division::A,
+            seed: 1,
+            step_hz: 120,
+            tick_hz: 60,
+            vel_max: 5.0,
+            acc_max: 4.0,
+            vel_max_w: 20.0,
+            acc_max_w: 50.0,
+            kick_max_speed: 10.0,
+            kick_efficiency: 0.97,
+            kick_speed_noise: 0.01,
+            kick_angle_noise: 0.005,
+            dribble_max_speed: 2.0,
+            dribble_max_turn: 8.0,
+            ball_radius: 0.0215,
+            ball_robot_restitution: 0.5,
+            ball_wall_restitution: 0.6,
+            vision: SimVisionConfig::default(),
+            referee: SimRefereeConfig::default(),
+        }
+    }
+}
+
+/// What the simulated SSL-Vision sends.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimVisionConfig {
+    pub cameras: u32,
+    pub overlap: f32,
+    pub geometry_every: u32,
+    pub pos_noise: f32,
+    pub angle_noise: f32,
+    pub drop_rate: f32,
+    pub latency: f32,
+}
+
+impl Default for SimVisionConfig {
+    fn default() -> Self {
+        Self {
+            cameras: 4,
+            overlap: 0.2,
+            geometry_every: 30,
+            pos_noise: 0.0,
+            angle_noise: 0.0,
+            drop_rate: 0.0,
+            latency: 0.0,
+        }
+    }
+}
+
+/// The automatic game controller that referees self-play.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimRefereeConfig {
+    pub half_seconds: f32,
+    pub half_time_seconds: f32,
+    pub prepare_seconds: f32,
+    pub stop_seconds: f32,
+    pub placement_seconds: f32,
+    pub free_kick_seconds: f32,
+    pub no_progress_seconds: f32,
+    pub keeper_hold_seconds: f32,
+    pub grace_seconds: f32,
+    pub send_referee: bool,
+}
+
+impl Default for SimRefereeConfig {
+    fn default() -> Self {
+        Self {
+            half_seconds: 300.0,
+            half_time_seconds: 10.0,
+            prepare_seconds: 3.0,
+            stop_seconds: 2.0,
+            placement_seconds: 30.0,
+            free_kick_seconds: 10.0,
+            no_progress_seconds: 10.0,
+            keeper_hold_seconds: 10.0,
+            grace_seconds: 2.0,
+            send_referee: true,
+        }
+    }
+}
+
+impl SimConfig {
+    fn validate(&self) -> Vec<(String, String)> {
+        let mut errors = Vec::new();
+        let mut check = |ok: bool, key: &str, message: String| {
+            if !ok {
+                errors.push((format!("sim.{key}"), message));
+            }
+        };
+        for (k, v) in [
+            ("vel_max", self.vel_max),
+            ("acc_max", self.acc_max),
+            ("vel_max_w", self.vel_max_w),
+            ("acc_max_w", self.acc_max_w),
+            ("kick_max_speed", self.kick_max_speed),
+            ("kick_efficiency", self.kick_efficiency),
+            ("dribble_max_speed", self.dribble_max_speed),
+            ("dribble_max_turn", self.dribble_max_turn),
+            ("ball_radius", self.ball_radius),
+            ("referee.half_seconds", self.referee.half_seconds),
+            ("referee.placement_seconds", self.referee.placement_seconds),
+            ("referee.free_kick_seconds", self.referee.free_kick_seconds),
+            ("referee.no_progress_seconds", self.referee.no_progress_seconds),
+            ("referee.keeper_hold_seconds", self.referee.keeper_hold_seconds),
+        ] {
+            check(v.is_finite() && v > 0.0, k, format!("must be a positive number, is {v}"));
+        }
+        for (k, v) in [
+            ("referee.half_time_seconds", self.referee.half_time_seconds),
+            ("referee.prepare_seconds", self.referee.prepare_seconds),
+            ("referee.stop_seconds", self.referee.stop_seconds),
+            ("referee.grace_seconds", self.referee.grace_seconds),
+            ("kick_speed_noise", self.kick_speed_noise),
+            ("kick_angle_noise", self.kick_angle_noise),
+            ("vision.overlap", self.vision.overlap),
+            ("vision.pos_noise", self.vision.pos_noise),
+            ("vision.angle_noise", self.vision.angle_noise),
+            ("vision.latency", self.vision.latency),
+        ] {
+            check(v.is_finite() && v >= 0.0, k, format!("must be >= 0, is {v}"));
+        }
+        check(
+            self.kick_efficiency <= 1.0,
+            "kick_efficiency",
+            format!("must be in (0, 1], is {}", self.kick_efficiency),
+        );
+        for (k, v) in [
+            ("ball_robot_restitution", self.ball_robot_restitution),
+            ("ball_wall_restitution", self.ball_wall_restitution),
+            ("vision.drop_rate", self.vision.drop_rate),
+        ] {
+            check((0.0..=1.0).contains(&v), k, format!("must be in [0, 1], is {v}"));
+        }
+        check(
+            (60..=10_000).contains(&self.step_hz),
+            "step_hz",
+            format!("must be 60..=10000 (a step of 1/60 s or smaller), is {}", self.step_hz),
+        );
+        check(
+            self.tick_hz >= 1 && self.step_hz % self.tick_hz == 0,
+            "tick_hz",
+            format!("must divide step_hz ({}), is {}", self.step_hz, self.tick_hz),
+        );
+        check(
+            matches!(self.vision.cameras, 1 | 2 | 4),
+            "vision.cameras",
+            format!("must be 1, 2 or 4, is {}", self.vision.cameras),
+        );
+        check(
+            self.vision.geometry_every >= 1,
+            "vision.geometry_every",
+            "must be >= 1".into(),
+        );
+        errors
+    }
+}
+
 /// A configuration error, naming where it comes from.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -693,6 +883,7 @@ impl Config {
             "tracker.kick_fit_samples",
             format!("must be 3..=20, is {}", t.kick_fit_samples),
         );
+        errors.extend(self.sim.validate());
         errors
     }
 }

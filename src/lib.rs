@@ -13,5 +13,6 @@ pub mod live;
 pub mod pass;
 pub mod physics;
 pub mod proto;
+pub mod sim;
 pub mod viz;
 pub mod world;

@@ -32,6 +32,8 @@ enum Command {
         #[arg(long)]
         color: Option<tikitaka::config::TeamColor>,
     },
+    /// Play a whole match in the embedded simulator and print the result.
+    Match(tikitaka::cli::match_::MatchArgs),
     /// Print the effective configuration (defaults with --config files layered over them).
     Config,
     /// Inspect, record, replay and dump SSL log files.
@@ -138,6 +140,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
             })?
         }
+        Command::Match(a) => tikitaka::cli::match_::run(&a, &config)?,
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,

@@ -5,6 +5,7 @@
 pub mod log;
 pub mod sweep;
 pub mod track;
+pub mod match_;
 
 use std::net::{Ipv4Addr, SocketAddrV4};
 
