@@ -8,6 +8,7 @@ pub mod attack;
 pub mod context;
 pub mod motion;
 pub mod roles;
+pub mod sim_team;
 pub mod skills;
 pub mod sweep_planner;
 

@@ -35,11 +35,9 @@ pub fn create(name: &str, color: TeamColor, config: &Config) -> Result<Box<dyn T
     }
 }
 
-/// The registered project AI. The AI engineer replaces this body with an adapter for
-/// `ai::Team` once the referee-to-situation mapping (`world::game`) has landed.
+/// The project's AI (`ai::Team` with the referee state machine).
 fn ai_team(color: TeamColor, config: &Config) -> Box<dyn TeamAi> {
-    eprintln!("note: `ai` is not registered with the simulator yet; the baseline plays instead");
-    Box::new(BaselineAi::new(color, config))
+    Box::new(crate::ai::sim_team::SimTeam::new(color, config))
 }
 
 /// Global → team frame: a half turn when the team defends the +x half.
