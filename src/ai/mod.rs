@@ -69,7 +69,7 @@ pub struct Context {
 /// Safety margins on top of the rules' numbers.
 const STOP_SPEED: f32 = 1.2;
 const STOP_DISTANCE: f32 = 0.5 + 0.2;
-const DEFENSE_CLEARANCE: f32 = 0.09 + 0.06;
+const DEFENSE_CLEARANCE: f32 = 0.09 + 0.12;
 
 /// The pass the team is playing: the kicker's aim and the receiver's target.
 #[derive(Clone, Copy, Debug)]
@@ -95,14 +95,15 @@ pub struct Team {
     last_situation: Option<Situation>,
     /// Ball position when the current set piece started (to notice it moved).
     set_piece_ball: Option<Vec2>,
+    /// What each robot did last tick: (id, role, target), for tests and tracing.
+    pub roles: Vec<(u32, String, Vec2)>,
+    /// `TIKITAKA_TRACE_ROBOT=id` prints that robot's role, target and command every tick.
+    trace_robot: Option<u32>,
 }
 
 impl Team {
     pub fn new(config: &Config) -> Self {
-        let planner = sweep_planner::SweepPassPlanner::new(
-            config,
-            Box::new(sweep_planner::ProvisionalScorer),
-        );
+        let planner = sweep_planner::SweepPassPlanner::new(config, None);
         Self::with_planner(config, Box::new(planner))
     }
 
@@ -117,6 +118,8 @@ impl Team {
             no_touch: None,
             last_situation: None,
             set_piece_ball: None,
+            roles: Vec::new(),
+            trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT").ok().and_then(|v| v.parse().ok()),
         }
     }
 
@@ -145,6 +148,7 @@ impl Team {
 
     /// One decision for every robot of ours.
     pub fn tick(&mut self, world: &World, ctx: &Context) -> Commands {
+        self.roles.clear();
         if matches!(ctx.situation, Situation::Halt | Situation::Timeout) {
             self.pass = None;
             return Commands::stop_all(world.ours.iter().map(|r| r.id));
@@ -193,6 +197,19 @@ impl Team {
             out.push(self.goalie(world, g, ctx, &skill));
         }
         out.extend(self.field_players(world, &field_robots, ctx, &skill));
+        if let Some(id) = self.trace_robot {
+            let robot = world.our_robot(id);
+            let role = self.roles.iter().find(|r| r.0 == id);
+            let cmd = out.iter().find(|c| c.id == id);
+            eprintln!(
+                "trace t={:.2} {:?} robot {id} at {:?} role {:?} cmd {:?}",
+                world.time,
+                ctx.situation,
+                robot.map(|r| (r.pos.x, r.pos.y)),
+                role.map(|r| (&r.1, r.2.x, r.2.y)),
+                cmd.map(|c| (c.vel.x, c.vel.y, c.kick.is_some()))
+            );
+        }
         Commands { robots: out }
     }
 
@@ -366,6 +383,7 @@ impl Team {
                     .filter(|p| p.kicker == leader.id || p.kicked)
                     .map(|p| p.receiver);
                 commands.push(self.lead(world, leader, ctx, skill, &ball));
+                self.roles.push((leader.id, "leader".into(), ball.pos));
                 // The planned receiver waits at the pass point.
                 if let Some(rid) = receiver
                     && let Some(r) = rest.iter().find(|r| r.id == rid).copied()
@@ -388,6 +406,7 @@ impl Team {
                         )
                     };
                     commands.push(cmd);
+                    self.roles.push((r.id, "receiver".into(), plan.point));
                 }
             }
         }
@@ -408,6 +427,7 @@ impl Team {
                 .map_or(r.pos, |s| s.target);
             let obs = self.obstacles(world, r.id, ctx, false);
             let target = clamp_to_situation(target, &f, ctx, ball_pos);
+            self.roles.push((r.id, name.clone(), target));
             commands.push(skills::go_to(
                 skill,
                 r,

@@ -194,19 +194,64 @@ pub fn move_to(
     let goal = legal_goal(goal, obstacles, field, limits.clearance);
     // A robot that already stands inside an obstacle (e.g. STOP started next to the ball)
     // first leaves it by the shortest way.
-    if let Some(o) = obstacles
+    // Rectangles (defense areas: rules) before circles (robots: soft), and the way out must
+    // not lead into another obstacle.
+    let inside = obstacles
         .iter()
-        .find(|o| o.contains(pos, limits.clearance * 0.5))
-    {
-        let out = o.push_out(pos, limits.clearance);
-        return velocity_along(pos, vel, out, limits, 0.0);
+        .filter(|o| o.contains(pos, limits.clearance * 0.5))
+        .min_by_key(|o| !matches!(o, Obstacle::Rect { .. }));
+    if let Some(o) = inside {
+        let out = legal_goal(o.push_out(pos, limits.clearance), obstacles, field, limits.clearance);
+        return keep_out_of_areas(pos, velocity_along(pos, vel, out, limits, 0.0), obstacles, limits);
     }
+    let v = free_or_around(pos, vel, goal, obstacles, field, limits);
+    keep_out_of_areas(pos, v, obstacles, limits)
+}
+
+/// Never drive into a rectangle (a defense area): slows the velocity down until the robot's
+/// stopping point stays outside, unless the robot is inside already (then it may leave).
+fn keep_out_of_areas(pos: Vec2, v: Vec2, obstacles: &[Obstacle], limits: &MoveLimits) -> Vec2 {
+    let stop_point = |v: Vec2| pos + v * (v.norm() / (2.0 * limits.acc_max) + limits.period);
+    let rects: Vec<&Obstacle> = obstacles
+        .iter()
+        .filter(|o| matches!(o, Obstacle::Rect { .. }) && !o.contains(pos, 0.0))
+        .collect();
+    let enters = |v: Vec2| rects.iter().any(|o| o.contains(stop_point(v), 0.0));
+    if !enters(v) {
+        return v;
+    }
+    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    for _ in 0..10 {
+        let mid = 0.5 * (lo + hi);
+        if enters(v * mid) {
+            hi = mid
+        } else {
+            lo = mid
+        }
+    }
+    v * lo
+}
+
+/// The move when the robot is outside every obstacle.
+fn free_or_around(
+    pos: Vec2,
+    vel: Vec2,
+    goal: Vec2,
+    obstacles: &[Obstacle],
+    field: &Field,
+    limits: &MoveLimits,
+) -> Vec2 {
     let blocking = obstacles
         .iter()
         .filter(|o| o.blocks(pos, goal, limits.clearance))
         .min_by(|a, b| first_contact(a, pos).total_cmp(&first_contact(b, pos)));
     match blocking {
-        None => bang_bang_velocity(pos, vel, goal, limits),
+        // The bang-bang path curves when the robot already moves: if the curve would cut
+        // through an obstacle, drive the straight line instead.
+        None if trajectory_is_clear(pos, vel, goal, obstacles, limits) => {
+            bang_bang_velocity(pos, vel, goal, limits)
+        }
+        None => velocity_along(pos, vel, goal, limits, 0.0),
         Some(o) => {
             let best = o
                 .waypoints(pos, limits.clearance)
@@ -232,6 +277,19 @@ pub fn move_to(
             }
         }
     }
+}
+
+/// Whether the bang-bang trajectory from (`pos`, `vel`) to `goal` stays out of every obstacle.
+fn trajectory_is_clear(pos: Vec2, vel: Vec2, goal: Vec2, obstacles: &[Obstacle], limits: &MoveLimits) -> bool {
+    if obstacles.is_empty() || vel.norm() < 0.2 {
+        return true;
+    }
+    let traj = Traj2d::plan(pos, vel, goal, limits.vel_max, limits.acc_max);
+    let n = 12;
+    (1..=n).all(|i| {
+        let p = traj.pos(traj.duration() * i as f32 / n as f32);
+        !obstacles.iter().any(|o| o.contains(p, limits.clearance * 0.5))
+    })
 }
 
 /// How far along the path from `pos` the obstacle starts (to pick the first one met).

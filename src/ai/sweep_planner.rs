@@ -29,6 +29,35 @@ impl CacopScorer for ProvisionalScorer {
     }
 }
 
+/// The team's linear scorer: forward progress, the receiver's open shot, safety, speed of play.
+/// Weights are per metre, radian and second, so they read as trade-offs (0.35 per metre of
+/// progress ≈ 0.06 rad of open goal).
+pub struct TeamScorer {
+    pub field: crate::geometry::Field,
+    pub ball: Vec2,
+}
+
+impl CacopScorer for TeamScorer {
+    fn score(&mut self, cacops: &[Cacop]) -> Vec<f32> {
+        let f = &self.field;
+        cacops
+            .iter()
+            .map(|c| {
+                let p = Vec2::new(c.point[0], c.point[1]);
+                let features = &c.features;
+                let progress = p.x - self.ball.x;
+                let open = features.open_angle * std::f32::consts::PI;
+                let near_touch = (f.half_width - p.y.abs()) < 0.5 || (f.half_length - p.x.abs()) < 0.4;
+                let near_own_goal = p.x < -f.half_length + f.defense_depth + 1.0;
+                0.35 * progress + 6.0 * open + 1.5 * features.time_margin - 0.4 * c.time
+                    - if near_touch { 1.0 } else { 0.0 }
+                    - if near_own_goal { 2.0 } else { 0.0 }
+                    - 0.3 * features.chip
+            })
+            .collect()
+    }
+}
+
 /// Fastest ball (m/s) a receiver is asked to take; harder passes bounce off.
 const MAX_ARRIVAL_SPEED: f32 = 3.5;
 /// Shortest pass worth playing (m).
@@ -37,13 +66,15 @@ const MIN_PASS_DISTANCE: f32 = 0.7;
 /// The pass planner of the real team.
 pub struct SweepPassPlanner {
     sweeper: Sweeper,
-    scorer: Box<dyn CacopScorer + Send>,
+    /// `None`: the team's own linear scorer ([`TeamScorer`]).
+    scorer: Option<Box<dyn CacopScorer + Send>>,
     /// Our goalkeeper, who alone may receive in our defense area (when configured).
     pub goalie: Option<u32>,
 }
 
 impl SweepPassPlanner {
-    pub fn new(config: &Config, scorer: Box<dyn CacopScorer + Send>) -> Self {
+    /// With a given scorer, or the team's own linear one (`None`).
+    pub fn new(config: &Config, scorer: Option<Box<dyn CacopScorer + Send>>) -> Self {
         Self {
             sweeper: Sweeper::new(config),
             scorer,
@@ -51,7 +82,7 @@ impl SweepPassPlanner {
         }
     }
 
-    pub fn with_sweeper(sweeper: Sweeper, scorer: Box<dyn CacopScorer + Send>) -> Self {
+    pub fn with_sweeper(sweeper: Sweeper, scorer: Option<Box<dyn CacopScorer + Send>>) -> Self {
         Self {
             sweeper,
             scorer,
@@ -82,7 +113,11 @@ impl PassPlanner for SweepPassPlanner {
         if playable.is_empty() {
             return None;
         }
-        let scores = self.scorer.score(&playable);
+        let mut team_scorer = TeamScorer { field: world.field, ball: origin };
+        let scores = match self.scorer.as_mut() {
+            Some(s) => s.score(&playable),
+            None => team_scorer.score(&playable),
+        };
         let (best, _) = playable
             .iter()
             .zip(&scores)

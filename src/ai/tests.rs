@@ -89,7 +89,7 @@ fn the_sweep_planner_passes_to_the_free_teammate() {
     w.theirs
         .push(Robot::at_rest(0, Vec2::new(5.5, 0.0), std::f32::consts::PI));
     let mut planner =
-        sweep_planner::SweepPassPlanner::new(&config, Box::new(sweep_planner::ProvisionalScorer));
+        sweep_planner::SweepPassPlanner::new(&config, None);
     let (decision, _) = planner
         .best_pass(&w, 1, &config)
         .expect("a free teammate gives a pass");

@@ -266,6 +266,18 @@ impl<W: Write> MatchRunner<W> {
         for action in self.gc.update(&self.world, &events) {
             match action {
                 RefAction::PlaceBall(p) => self.world.teleport_ball(p, Vec2::zeros()),
+                RefAction::SwapSides => {
+                    let robots: Vec<_> = self
+                        .world
+                        .robots
+                        .iter()
+                        .filter(|r| r.present)
+                        .map(|r| (r.team, r.id, -r.pos, r.orientation + std::f32::consts::PI))
+                        .collect();
+                    for (team, id, pos, orientation) in robots {
+                        self.world.teleport_robot(team, id, pos, orientation);
+                    }
+                }
             }
         }
         if self.gc.ball_in_play() {

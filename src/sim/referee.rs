@@ -112,6 +112,9 @@ pub struct RefEvent {
 pub enum RefAction {
     /// Put the ball at rest here (global frame).
     PlaceBall(Vec2),
+    /// The teams change halves in the break: every robot goes to its mirror image (people carry
+    /// the robots across during a real half-time break).
+    SwapSides,
 }
 
 /// What happens once a STOP is over.
@@ -440,6 +443,7 @@ impl GameController {
                 if self.time >= until {
                     self.set_stage(Stage::NormalSecondHalfPre);
                     self.blue_positive = !self.blue_positive;
+                    actions.push(RefAction::SwapSides);
                     actions.push(RefAction::PlaceBall(Vec2::zeros()));
                     self.stop(AfterStop::Kickoff(TeamColor::Yellow));
                 }
