@@ -3,8 +3,10 @@
 //! 1D: the minimal time from (x0, v0) to x1 at rest with |v| ≤ vmax, |a| ≤ amax, in closed form.
 //! 2D: Purwin & D'Andrea / Kalmár-Nagy: the axes get the limits scaled by cos α (x) and sin α (y),
 //! and α is chosen so that both axes finish together. Each axis is then an independent 1D
-//! problem. The resulting motion obeys |v| ≤ vmax and |a| ≤ amax (it is near-optimal, not the
-//! true optimum of the circle-constrained problem, which has no closed form).
+//! problem. The motion obeys |a| ≤ amax, and |v| ≤ vmax when each axis starts within its share
+//! (an axis that starts faster than its share brakes down to it at its share of amax). It is
+//! near-optimal, not the optimum of the circle-constrained problem (which has no closed form).
+//! α is the global minimiser of max(Tx, Ty), found without trigonometry (see `solve_alpha`).
 
 use super::Vec2;
 use serde::{Deserialize, Serialize};
@@ -229,18 +231,132 @@ impl Traj1d {
 }
 
 /// Stop the α search once the two axis times differ by less than this (s). The returned time
-/// then exceeds the α-model optimum by at most this much (and is never below it).
+/// then exceeds the best time of its monotone interval by at most this much (and is never below).
 const ALPHA_TOL: f32 = 1e-4;
-/// Safety cap on α iterations (bisection fallback converges well before).
+/// Safety cap on iterations per interval (the bisection fallback converges well before).
 const ALPHA_MAX_ITER: usize = 40;
 
-/// The α split of [`time_2d`]: (cos α, sin α, time).
+/// Where one axis' time stops being monotone in its share k of the limits (k = cos α for x,
+/// sin α for y).
 ///
-/// g(c) = Tx(c) − Ty(c) with c = cos α is non-increasing (shrinking an axis' limits never makes
-/// it faster), +∞ at c → 0 and −∞ at c → 1 unless an axis has nothing to do, so the crossing is
-/// bracketed. Seed: the direction of the displacement from the braking point (exact for a robot
-/// at rest); then a scale-invariant fixed-point step, then Illinois regula falsi with bisection
-/// as a safeguard. Working in c avoids sin/cos: s = sqrt(1 − c²).
+/// An axis that moves towards its target faster than its share k·vmax must brake down to it at
+/// k·amax; a *smaller* share brakes more gently and so stays fast for longer. For such an axis
+/// (u > 0 towards the target, d > u·vmax/amax) the time falls with k up to k_b = u²/(2 amax d)
+/// (braking exactly onto the target), rises up to k* = u²/(u vmax + amax d), and falls again
+/// after. Elsewhere it never rises with k. Returns (k_b, k*) where that window exists.
+#[inline]
+fn axis_window(d: f32, v: f32, vmax: f32, amax: f32) -> Option<(f32, f32)> {
+    let (d, u) = if d < 0.0 { (-d, -v) } else { (d, v) };
+    if u <= 0.0 || d * amax <= u * vmax {
+        return None;
+    }
+    let kb = u * u / (2.0 * amax * d);
+    (kb < 1.0).then(|| (kb, (u * u / (u * vmax + amax * d)).min(1.0)))
+}
+
+/// Axis times at c = cos α and s = sin α, for axes that both have something to do: a zero
+/// share (c or s rounded to 0) means never (∞, not the NaN that `time_1d` would give, which
+/// `f32::max` would silently drop).
+#[inline(always)]
+fn axis_times(d: Vec2, v: Vec2, vmax: f32, amax: f32, c: f32, s: f32) -> (f32, f32) {
+    let share = |dx: f32, v0: f32, k: f32| {
+        if k > 0.0 {
+            time_1d(dx, v0, vmax * k, amax * k)
+        } else {
+            f32::INFINITY
+        }
+    };
+    (share(d.x, v.x, c), share(d.y, v.y, s))
+}
+
+/// Best (time, cos α, sin α) seen so far.
+#[derive(Clone, Copy)]
+struct Best {
+    t: f32,
+    c: f32,
+    s: f32,
+}
+
+impl Best {
+    #[inline(always)]
+    fn offer(&mut self, t: f32, c: f32, s: f32) {
+        if t < self.t {
+            *self = Self { t, c, s };
+        }
+    }
+}
+
+/// Shares at a window's braking point are nudged up by this factor: there the axis brakes
+/// exactly onto its target, and its time has a square-root singularity on the overshoot side
+/// (a return trip of 2·sqrt(overshoot/a)), so rounding must fall on the braking side.
+const BRAKE_POINT_NUDGE: f32 = 1.0 + 2e-6;
+
+/// Finds where g(c) = Tx − Ty changes sign in (a, b), g(a) and g(b) of opposite signs (±∞ at
+/// c = 0 and 1), starting at `c`; every evaluated max(Tx, Ty) is offered to `best`.
+///
+/// Illinois regula falsi, with a scale-invariant first step while one end is infinite (as if
+/// each time were inversely proportional to its share) and bisection as the safeguard.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn cross(
+    d: Vec2,
+    v: Vec2,
+    vmax: f32,
+    amax: f32,
+    (mut a, mut ga): (f32, f32),
+    (mut b, mut gb): (f32, f32),
+    mut c: f32,
+    best: &mut Best,
+) {
+    let mut last = 0i8;
+    for _ in 0..ALPHA_MAX_ITER {
+        let s = (1.0 - c * c).max(0.0).sqrt();
+        let (tx, ty) = axis_times(d, v, vmax, amax, c, s);
+        best.offer(tx.max(ty), c, s);
+        let g = tx - ty;
+        if g.abs() <= ALPHA_TOL || !g.is_finite() {
+            return;
+        }
+        // Replace the end with the same sign; Illinois halves the stale end's value when the
+        // same end is replaced twice in a row.
+        if (g > 0.0) == (ga > 0.0) {
+            a = c;
+            ga = g;
+            if last == 1 {
+                gb *= 0.5;
+            }
+            last = 1;
+        } else {
+            b = c;
+            gb = g;
+            if last == -1 {
+                ga *= 0.5;
+            }
+            last = -1;
+        }
+        if (b - a).abs() < 1e-7 {
+            return;
+        }
+        let mut next = if ga.is_finite() && gb.is_finite() {
+            a + ga * (b - a) / (ga - gb)
+        } else {
+            let (kx, ky) = (tx * c, ty * s);
+            kx / (kx * kx + ky * ky).sqrt()
+        };
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        c = next;
+    }
+}
+
+/// The α split of [`time_2d`]: (cos α, sin α, time) minimising max(Tx, Ty).
+///
+/// Works in c = cos α (s = sqrt(1 − c²): no sin/cos). [`axis_window`] cuts (0, 1) into at most
+/// five intervals on which Tx and Ty are each monotone; on each, the minimum of max(Tx, Ty) is at
+/// a sign change of g = Tx − Ty or at an end. In the common case (no window) that is one
+/// crossing search seeded with the direction from the braking point (exact for a robot at rest).
 #[inline]
 fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32) -> (f32, f32, f32) {
     let x_idle = d.x == 0.0 && v.x == 0.0;
@@ -258,61 +374,79 @@ fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32) -> (f32, f32, f32) {
     if y_idle {
         return (1.0, 0.0, time_1d(d.x, v.x, vmax, amax));
     }
-    let k = 0.5 / amax;
-    let e = Vec2::new(d.x - v.x * v.x.abs() * k, d.y - v.y * v.y.abs() * k);
-    let en = e.norm();
-    let mut c = if en > 0.0 { e.x.abs() / en } else { 0.5 };
-    c = c.clamp(1e-3, 1.0 - 1e-6);
-    let (mut lo, mut hi) = (0.0f32, 1.0f32);
-    let (mut g_lo, mut g_hi) = (f32::NAN, f32::NAN);
-    let mut last_side = 0i8;
-    let (mut best_t, mut best_c) = (f32::INFINITY, c);
-    for _ in 0..ALPHA_MAX_ITER {
-        let s = (1.0 - c * c).max(0.0).sqrt();
-        let tx = time_1d(d.x, v.x, vmax * c, amax * c);
-        let ty = time_1d(d.y, v.y, vmax * s, amax * s);
-        let t = tx.max(ty);
-        if t < best_t {
-            best_t = t;
-            best_c = c;
+    // Breakpoints as exact (c, s) pairs: x's window in c, y's in s.
+    let mut pts = [(0.0f32, 1.0f32); 6];
+    let mut n = 1;
+    let mut add = |c: f32, s: f32| {
+        // A breakpoint that rounds onto an end is that end.
+        if c > 0.0 && s > 0.0 && c < 1.0 {
+            pts[n] = (c, s);
+            n += 1;
         }
-        let g = tx - ty;
-        if g.abs() <= ALPHA_TOL {
-            break;
-        }
-        // Illinois: halve the stale end's value when the same end moves twice in a row.
-        if g > 0.0 {
-            lo = c;
-            g_lo = g;
-            if last_side > 0 {
-                g_hi *= 0.5;
-            }
-            last_side = 1;
-        } else {
-            hi = c;
-            g_hi = g;
-            if last_side < 0 {
-                g_lo *= 0.5;
-            }
-            last_side = -1;
-        }
-        if hi - lo < 1e-7 {
-            break;
-        }
-        let mut next = if g_lo.is_finite() && g_hi.is_finite() {
-            lo + g_lo * (hi - lo) / (g_lo - g_hi)
-        } else {
-            // One side unknown: rescale as if each time were inversely proportional to its share.
-            let (kx, ky) = (tx * c, ty * s);
-            kx / (kx * kx + ky * ky).sqrt()
-        };
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        c = next;
+    };
+    let other = |k: f32| (1.0 - k * k).max(0.0).sqrt();
+    if let Some((kb, ks)) = axis_window(d.x, v.x, vmax, amax) {
+        let kb = (kb * BRAKE_POINT_NUDGE).min(ks);
+        add(kb, other(kb));
+        add(ks, other(ks));
     }
-    let s = (1.0 - best_c * best_c).max(0.0).sqrt();
-    (best_c, s, best_t)
+    if let Some((kb, ks)) = axis_window(d.y, v.y, vmax, amax) {
+        let kb = (kb * BRAKE_POINT_NUDGE).min(ks);
+        add(other(kb), kb);
+        add(other(ks), ks);
+    }
+    let mut best = Best {
+        t: f32::INFINITY,
+        c: 0.5,
+        s: other(0.5),
+    };
+    if n == 1 {
+        let k = 0.5 / amax;
+        let e = Vec2::new(d.x - v.x * v.x.abs() * k, d.y - v.y * v.y.abs() * k);
+        let en = e.norm();
+        let seed = if en > 0.0 { e.x.abs() / en } else { 0.5 };
+        let seed = seed.clamp(1e-3, 1.0 - 1e-6);
+        cross(
+            d,
+            v,
+            vmax,
+            amax,
+            (0.0, f32::INFINITY),
+            (1.0, f32::NEG_INFINITY),
+            seed,
+            &mut best,
+        );
+    } else {
+        pts[n] = (1.0, 0.0);
+        n += 1;
+        pts[..n].sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        // g at every breakpoint (±∞ at the ends), offering each max(Tx, Ty).
+        let mut g = [0.0f32; 6];
+        g[0] = f32::INFINITY;
+        g[n - 1] = f32::NEG_INFINITY;
+        for i in 1..n - 1 {
+            let (c, s) = pts[i];
+            let (tx, ty) = axis_times(d, v, vmax, amax, c, s);
+            best.offer(tx.max(ty), c, s);
+            g[i] = tx - ty;
+        }
+        for i in 0..n - 1 {
+            let (a, b) = (pts[i].0, pts[i + 1].0);
+            if (g[i] > 0.0) != (g[i + 1] > 0.0) && b > a {
+                cross(
+                    d,
+                    v,
+                    vmax,
+                    amax,
+                    (a, g[i]),
+                    (b, g[i + 1]),
+                    0.5 * (a + b),
+                    &mut best,
+                );
+            }
+        }
+    }
+    (best.c, best.s, best.t)
 }
 
 /// Time for a robot at `p0` moving at `v0` to reach `p1` and stop there (α model, see the module
@@ -325,10 +459,12 @@ pub fn time_2d(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> f32 {
 }
 
 /// A cheap lower bound on [`time_2d`] for pruning: the larger of the 1D times along the line to
-/// the target and across it, each with the full limits.
+/// the target and across it, with the full acceleration.
 ///
-/// Valid because the α model's motion obeys |v| ≤ vmax, |a| ≤ amax, so its projection onto any
-/// direction is a feasible 1D motion. Shrunk by 1e-5 (relative) against rounding so that it
+/// Valid because the α model accelerates at most at amax and each axis is never faster than
+/// max(its start speed, its share of vmax), so |v| ≤ v_bound = max(|v0|, sqrt(vmax² + max(v0x²,
+/// v0y²))) (= vmax for a robot at rest): its projection onto any direction is a feasible 1D
+/// motion with limits (v_bound, amax). Shrunk by 1e-5 (relative) against rounding so that it
 /// never exceeds [`time_2d`].
 #[inline]
 pub fn time_2d_lower_bound(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> f32 {
@@ -340,8 +476,14 @@ pub fn time_2d_lower_bound(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -
     } else {
         (0.0, v0.norm())
     };
-    let along = time_1d(dist, v_along, vmax, amax);
-    let across = time_1d(0.0, v_across, vmax, amax);
+    let v_big = (v0.x * v0.x).max(v0.y * v0.y);
+    let v_bound = if v_big > 0.0 {
+        (vmax * vmax + v_big).max(v0.norm_squared()).sqrt()
+    } else {
+        vmax
+    };
+    let along = time_1d(dist, v_along, v_bound, amax);
+    let across = time_1d(0.0, v_across, v_bound, amax);
     along.max(across) * (1.0 - 1e-5)
 }
 
