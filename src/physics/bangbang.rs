@@ -259,6 +259,8 @@ fn axis_window(d: f32, v: f32, vmax: f32, amax: f32) -> Option<(f32, f32)> {
 /// `f32::max` would silently drop).
 #[inline(always)]
 fn axis_times(d: Vec2, v: Vec2, vmax: f32, amax: f32, c: f32, s: f32) -> (f32, f32) {
+    #[cfg(test)]
+    tests::EVALS.with(|e| e.set(e.get() + 1));
     let share = |dx: f32, v0: f32, k: f32| {
         if k > 0.0 {
             time_1d(dx, v0, vmax * k, amax * k)
@@ -420,29 +422,24 @@ fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32) -> (f32, f32, f32) {
         pts[n] = (1.0, 0.0);
         n += 1;
         pts[..n].sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        // g at every breakpoint (±∞ at the ends), offering each max(Tx, Ty).
-        let mut g = [0.0f32; 6];
-        g[0] = f32::INFINITY;
-        g[n - 1] = f32::NEG_INFINITY;
+        // Axis times at every breakpoint; at the ends an axis with no share never arrives and
+        // the other has the full limits.
+        let mut tx = [f32::INFINITY; 6];
+        let mut ty = [f32::INFINITY; 6];
+        ty[0] = time_1d(d.y, v.y, vmax, amax);
+        tx[n - 1] = time_1d(d.x, v.x, vmax, amax);
         for i in 1..n - 1 {
             let (c, s) = pts[i];
-            let (tx, ty) = axis_times(d, v, vmax, amax, c, s);
-            best.offer(tx.max(ty), c, s);
-            g[i] = tx - ty;
+            (tx[i], ty[i]) = axis_times(d, v, vmax, amax, c, s);
+            best.offer(tx[i].max(ty[i]), c, s);
         }
         for i in 0..n - 1 {
             let (a, b) = (pts[i].0, pts[i + 1].0);
-            if (g[i] > 0.0) != (g[i + 1] > 0.0) && b > a {
-                cross(
-                    d,
-                    v,
-                    vmax,
-                    amax,
-                    (a, g[i]),
-                    (b, g[i + 1]),
-                    0.5 * (a + b),
-                    &mut best,
-                );
+            let (ga, gb) = (tx[i] - ty[i], tx[i + 1] - ty[i + 1]);
+            // Both axes are monotone on the interval: this bounds max(Tx, Ty) on it from below.
+            let floor = tx[i].min(tx[i + 1]).max(ty[i].min(ty[i + 1]));
+            if (ga > 0.0) != (gb > 0.0) && b > a && floor < best.t - ALPHA_TOL {
+                cross(d, v, vmax, amax, (a, ga), (b, gb), 0.5 * (a + b), &mut best);
             }
         }
     }
@@ -546,6 +543,32 @@ pub fn time_rotation(dtheta: f32, w0: f32, limits: &RobotLimits) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    thread_local! {
+        /// α evaluations (pairs of 1D times), counted to keep the solver's cost in check.
+        pub(super) static EVALS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+    }
+
+    #[test]
+    fn alpha_solver_needs_few_evaluations() {
+        let mut s = 0x2545_f491u32;
+        let mut r = move |lo: f32, hi: f32| {
+            s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            lo + (hi - lo) * (s >> 8) as f32 / (1u32 << 24) as f32
+        };
+        for vel in [0.0, 2.5] {
+            EVALS.with(|e| e.set(0));
+            let n = 4000;
+            for _ in 0..n {
+                let d = Vec2::new(r(-12.0, 12.0), r(-9.0, 9.0));
+                let v = Vec2::new(r(-vel, vel), r(-vel, vel));
+                time_2d(Vec2::zeros(), v, d, 3.0, 4.5);
+            }
+            let mean = EVALS.with(|e| e.get()) as f32 / n as f32;
+            println!("speed up to {vel}: {mean} evaluations a call");
+            assert!(mean < if vel == 0.0 { 4.0 } else { 12.0 }, "{mean}");
+        }
+    }
 
     #[test]
     fn rest_to_rest_triangle_and_trapezoid() {
