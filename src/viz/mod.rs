@@ -1,0 +1,3 @@
+//! Pictures of the models: PNG heatmaps (plotters, bitmap backend only).
+
+pub mod heatmap;
