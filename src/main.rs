@@ -54,16 +54,10 @@ enum Command {
     },
     /// The feasible collaborative behaviour set of one scene: size, best CACOPs, time per sweep.
     Sweep(SweepArgs),
-    /// Pictures: `heatmap feasible --scene FILE --out feasible.png` (the paper's Fig. 5).
-    Heatmap {
-        /// What to draw (only `feasible` so far).
-        #[arg(value_parser = ["feasible"])]
-        kind: String,
-        #[command(flatten)]
-        scene: SceneArgs,
-        #[arg(long, default_value = "feasible.png")]
-        out: PathBuf,
-    },
+    /// Ball and interception models: `model ball`, `model intercept`.
+    Model(tikitaka::cli::model::ModelArgs),
+    /// Pictures: `heatmap intercept` (the paper's Fig. 2/3), `heatmap feasible` (Fig. 5).
+    Heatmap(tikitaka::cli::heatmap::HeatmapArgs),
 }
 
 #[derive(clap::Args)]
@@ -167,9 +161,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 &config,
             )?
         }
-        Command::Heatmap { scene, out, .. } => {
-            tikitaka::cli::sweep::heatmap_feasible(&scene.source(), &out, &config)?
-        }
+        Command::Model(a) => tikitaka::cli::model::run(&a)?,
+        Command::Heatmap(a) => tikitaka::cli::heatmap::run(&a, &config)?,
     }
     Ok(())
 }

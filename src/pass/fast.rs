@@ -116,10 +116,10 @@ fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> boo
     if time_2d_lower_bound(p0, v, p1, vmax, amax) > tk {
         return false;
     }
-    match alpha_decides(p1 - p0, v, vmax, amax, tk) {
-        Some(x) => x,
-        None => time_2d(p0, v, p1, vmax, amax) <= tk,
-    }
+    // The α search is physics' own (`time_2d`): a copy that decides early must follow the
+    // physics solver step for step, and the solver changed to a global search over monotone
+    // intervals; until an early-deciding twin exists there, use the real thing.
+    time_2d(p0, v, p1, vmax, amax) <= tk
 }
 
 /// Whether `time_2d` (displacement `d`, start velocity `v`) is ≤ `tk`, decided as early as
@@ -135,6 +135,7 @@ fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> boo
 ///
 /// The seed is near the crossing, so one or two iterations decide almost every call. A test
 /// (fast == reference) keeps this copy equal to the physics code.
+#[allow(dead_code)]
 #[inline]
 fn alpha_decides(d: Vec2, v: Vec2, vmax: f32, amax: f32, tk: f32) -> Option<bool> {
     let x_idle = d.x == 0.0 && v.x == 0.0;
