@@ -107,6 +107,9 @@ fn robots_and_rolling_ball_match_the_timeline() {
             assert!(err <= 0.02, "{key} at t={t}: {:?} vs {want:?}: {err:.4} m", r.pos);
             worst[0] = worst[0].max(err);
             checked.0 += 1;
+            let heading = e[key][2].as_f64().unwrap() as f32;
+            let d = tikitaka::world::frame::wrap_angle(r.orientation - heading).abs();
+            assert!(d <= 0.02, "{key} heading at t={t}: {} vs {heading}", r.orientation);
             if let Some(speed) = scripted_speed(key, t) {
                 let err = (r.vel.norm() - speed).abs();
                 assert!(err <= 0.1, "{key} at t={t}: speed {} vs {speed}", r.vel.norm());

@@ -32,12 +32,12 @@ pub struct CvFilter<const N: usize> {
     pub time: f64,
 }
 
-/// Process noise of white acceleration with standard deviation `sigma_a` over `dt`.
+/// Process noise of a white (piecewise constant) acceleration with standard deviation
+/// `sigma_a` (m/s²) over `dt`.
 fn process_noise(dt: f64, sigma_a: f64) -> Matrix2<f64> {
     let q = sigma_a * sigma_a;
-    let (dt2, dt3) = (dt * dt, dt * dt * dt);
-    // Continuous white-noise acceleration integrated over dt.
-    Matrix2::new(dt3 / 3.0, dt2 / 2.0, dt2 / 2.0, dt) * q
+    let (dt2, dt3, dt4) = (dt * dt, dt * dt * dt, dt * dt * dt * dt);
+    Matrix2::new(dt4 / 4.0, dt3 / 2.0, dt3 / 2.0, dt2) * q
 }
 
 impl<const N: usize> CvFilter<N> {
