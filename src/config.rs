@@ -33,7 +33,7 @@ pub struct Config {
     pub game: GameConfig,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum TeamColor {
     Blue,
@@ -647,11 +647,7 @@ impl Config {
             "pass.max_robots",
             format!("must be 1..=32, is {}", p.max_robots),
         );
-        check(
-            p.margin >= 0.0,
-            "pass.margin",
-            format!("must be >= 0, is {}", p.margin),
-        );
+        check(p.margin >= 0.0, "pass.margin", format!("must be >= 0, is {}", p.margin));
         let t = &self.tracker;
         for (key, v) in [
             ("tracker.max_clock_skew", t.max_clock_skew),

@@ -1,5 +1,6 @@
 //! The `tikitaka` command line: one binary for the live team, the embedded simulator, the
-//! tools that read league files, and the measurements.
+//! tools that read league files, and the measurements. Each subcommand's handler lives in
+//! `tikitaka::cli::*` (or `tikitaka::live`); this file only parses and dispatches.
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -22,6 +23,15 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The live team: vision and referee in, commands out over the configured radio.
+    Run {
+        /// Stop after this many seconds (default: until Ctrl-C).
+        #[arg(long)]
+        seconds: Option<f64>,
+        /// Our colour, overriding `team.color`.
+        #[arg(long)]
+        color: Option<tikitaka::config::TeamColor>,
+    },
     /// Print the effective configuration (defaults with --config files layered over them).
     Config,
     /// Inspect, record, replay and dump SSL log files.
@@ -40,6 +50,59 @@ enum Command {
         #[arg(long)]
         normalized: bool,
     },
+    /// The feasible collaborative behaviour set of one scene: size, best CACOPs, time per sweep.
+    Sweep(SweepArgs),
+    /// Pictures: `heatmap feasible --scene FILE --out feasible.png` (the paper's Fig. 5).
+    Heatmap {
+        /// What to draw (only `feasible` so far).
+        #[arg(value_parser = ["feasible"])]
+        kind: String,
+        #[command(flatten)]
+        scene: SceneArgs,
+        #[arg(long, default_value = "feasible.png")]
+        out: PathBuf,
+    },
+}
+
+#[derive(clap::Args)]
+struct SceneArgs {
+    /// Scene file (TOML: ball, leader, robots).
+    #[arg(long, conflicts_with = "random", required_unless_present = "random")]
+    scene: Option<PathBuf>,
+    /// A reproducible random 11 v 11 scene.
+    #[arg(long)]
+    random: Option<u64>,
+}
+
+impl SceneArgs {
+    fn source(&self) -> tikitaka::cli::sweep::SceneSource {
+        use tikitaka::cli::sweep::SceneSource;
+        match (&self.scene, self.random) {
+            (Some(p), _) => SceneSource::File(p.clone()),
+            (None, seed) => SceneSource::Random(seed.unwrap_or(0)),
+        }
+    }
+}
+
+#[derive(clap::Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Backend (default: config pass.backend).
+    #[arg(long, value_parser = ["auto", "cpu", "gpu", "reference"])]
+    backend: Option<String>,
+    /// Sweeps to time.
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
+    /// Also run the reference on the same scene and print the speed ratio.
+    #[arg(long)]
+    compare_reference: bool,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Also write the scene as TOML to this file (e.g. to keep a --random scene).
+    #[arg(long)]
+    save_scene: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -61,13 +124,48 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
-    let config = Config::load(&cli.config)?;
+    let mut config = Config::load(&cli.config)?;
     match cli.command {
+        Command::Run { seconds, color } => {
+            if let Some(c) = color {
+                config.team.color = c;
+            }
+            let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
+            runtime.block_on(async {
+                tokio::select! {
+                    r = tikitaka::live::run(config, seconds) => r,
+                    _ = tokio::signal::ctrl_c() => Ok(()),
+                }
+            })?
+        }
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
         Command::Track { file, json, normalized } => {
             tikitaka::cli::track::run(&file, json, normalized, &config)?
+        }
+        Command::Sweep(a) => {
+            use tikitaka::config::SweepBackend as B;
+            let backend = a.backend.as_deref().map(|b| match b {
+                "cpu" => B::Cpu,
+                "gpu" => B::Gpu,
+                "reference" => B::Reference,
+                _ => B::Auto,
+            });
+            if let Some(p) = &a.save_scene {
+                tikitaka::cli::sweep::save_scene(&a.scene.source(), p, &config)?;
+            }
+            tikitaka::cli::sweep::sweep(
+                &a.scene.source(),
+                backend,
+                a.repeat,
+                a.compare_reference,
+                a.json,
+                &config,
+            )?
+        }
+        Command::Heatmap { scene, out, .. } => {
+            tikitaka::cli::sweep::heatmap_feasible(&scene.source(), &out, &config)?
         }
     }
     Ok(())
