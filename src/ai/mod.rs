@@ -510,7 +510,13 @@ impl Team {
             .collect();
         match ctx.situation {
             Situation::Placement { target, .. } => {
-                return self.place_ball(leader, ball, target, skill, &obs_no_ball);
+                // The placer may cross defense areas (they are only fouls in play).
+                let robots_only: Vec<Obstacle> = obs_no_ball
+                    .iter()
+                    .filter(|o| matches!(o, Obstacle::Circle { .. }))
+                    .copied()
+                    .collect();
+                return self.place_ball(leader, ball, target, skill, &robots_only);
             }
             Situation::KickoffPrepare { .. } | Situation::PenaltyPrepare { .. } => {
                 // Wait behind the ball, facing the opponent goal, without touching it.
@@ -628,7 +634,9 @@ impl Team {
         attack::decide(world, leader, ball, &self.config, self.planner.as_mut())
     }
 
-    /// Ball placement: push the ball with the dribbler to the target, then back off.
+    /// Ball placement: the placer stands on the target's side of the ball, facing it, takes it
+    /// with the dribbler and pulls it back to the target (this works against walls and in the
+    /// run-off area, where a robot could not get behind the ball), then releases and backs off.
     fn place_ball(
         &mut self,
         r: &Robot,
@@ -638,34 +646,45 @@ impl Team {
         obs: &[Obstacle],
     ) -> RobotCommand {
         let to_target = target - ball.pos;
-        if to_target.norm() < 0.08 && ball.vel.norm() < 0.2 {
-            // Done: step back out of the 0.05 m zone (further, to make room for a force start).
-            let away = r.pos - ball.pos;
-            let dir = if away.norm() > 1e-3 {
-                away.normalize()
-            } else {
-                Vec2::new(-1.0, 0.0)
-            };
-            let spot = ball.pos + dir * 0.6;
+        let dist = to_target.norm();
+        let touch = skill.touch_distance();
+        let from_ball = r.pos - ball.pos;
+        if dist < 0.06 && ball.vel.norm() < 0.2 {
+            // Done: release and step back, well clear (a force start needs 0.5 m).
+            let dir = if from_ball.norm() > 1e-3 { from_ball.normalize() } else { Vec2::new(-1.0, 0.0) };
             let mut o = obs.to_vec();
-            o.push(Obstacle::Circle {
-                center: ball.pos,
-                radius: 0.1,
-            });
-            return skills::go_to(
-                skill,
-                r,
-                spot,
-                angle_of(ball.pos - r.pos),
-                &o,
-                &skill.limits,
-            );
+            o.push(Obstacle::Circle { center: ball.pos, radius: 0.1 });
+            return skills::go_to(skill, r, ball.pos + dir * 0.7, angle_of(-dir), &o, &skill.limits);
         }
-        let mut cmd = skills::kick_ball(skill, r, ball, to_target, None, obs, &skill.limits);
-        // Slow down near the target so the ball stops on it.
-        let near = to_target.norm();
-        let speed_cap = (0.2 + near).min(0.8);
-        cmd.vel = motion::cap(cmd.vel, speed_cap.max(0.15));
+        let side = if dist > 0.05 {
+            to_target / dist
+        } else if from_ball.norm() > 1e-3 {
+            from_ball.normalize()
+        } else {
+            Vec2::new(-1.0, 0.0)
+        };
+        let face = angle_of(-side);
+        let heading_err = skills::wrap(face - r.orientation).abs();
+        let lateral = (from_ball - side * from_ball.dot(&side)).norm();
+        let holding = from_ball.norm() < touch + 0.03 && heading_err < 0.25;
+        let mut limits = skill.limits;
+        let goal = if holding {
+            // Carry: the robot's centre goes where the ball must end, plus the kicker offset.
+            limits.vel_max = (0.25 + 0.8 * dist).min(1.0);
+            target + side * touch
+        } else if from_ball.dot(&side) > 0.0 && lateral < 0.03 && heading_err < 0.15 {
+            // Lined up on the ball's target side: creep in to take it.
+            limits.vel_max = 0.4;
+            ball.pos + side * (touch - 0.01)
+        } else {
+            ball.pos + side * (touch + 0.15)
+        };
+        let mut o: Vec<Obstacle> = obs.to_vec();
+        if !holding && !(from_ball.dot(&side) > 0.0 && lateral < 0.03) {
+            o.push(Obstacle::Circle { center: ball.pos, radius: 0.1 });
+        }
+        let mut cmd = skills::go_to(skill, r, goal, face, &o, &limits);
+        cmd.dribbler = 1.0;
         cmd
     }
 
