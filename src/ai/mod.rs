@@ -95,6 +95,9 @@ pub struct Team {
     last_situation: Option<Situation>,
     /// Ball position when the current set piece started (to notice it moved).
     set_piece_ball: Option<Vec2>,
+    /// The leader's last shot or clearance (leader, decision, since), kept briefly so the robot
+    /// can line up instead of chasing an aim point that moves every frame.
+    held: Option<(u32, Decision, f64)>,
     /// What each robot did last tick: (id, role, target), for tests and tracing.
     pub roles: Vec<(u32, String, Vec2)>,
     /// `TIKITAKA_TRACE_ROBOT=id` prints that robot's role, target and command every tick.
@@ -118,6 +121,7 @@ impl Team {
             no_touch: None,
             last_situation: None,
             set_piece_ball: None,
+            held: None,
             roles: Vec::new(),
             trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT").ok().and_then(|v| v.parse().ok()),
         }
@@ -456,7 +460,6 @@ impl Team {
         skill: &SkillContext,
         ball: &Ball,
     ) -> Option<&'a Robot> {
-        let _ = ctx;
         if let Some(plan) = self.pass {
             let expired = world.time - plan.since > if plan.kicked { 4.0 } else { 3.0 };
             if expired {
@@ -470,6 +473,14 @@ impl Team {
                     return Some(*r);
                 }
             }
+        }
+        // Balls inside a defense area are the keeper's (ours) or out of reach (theirs).
+        let f = &world.field;
+        let placing = matches!(ctx.situation, Situation::Placement { .. });
+        if !placing
+            && (f.in_our_defense_area(ball.pos, 0.05) || f.in_their_defense_area(ball.pos, 0.05))
+        {
+            return None;
         }
         let candidates = robots.iter().filter(|r| Some(r.id) != self.no_touch);
         let current = self.pass.filter(|p| !p.kicked).map(|p| p.kicker);
@@ -539,6 +550,11 @@ impl Team {
             ctx.situation,
             Situation::Kickoff { .. } | Situation::FreeKick { .. } | Situation::Penalty { .. }
         );
+        // The first contact in a set piece counts as the kick even when it is only a push:
+        // from then on this robot may not touch the ball before another robot has.
+        if set_piece && (leader.pos - ball.pos).norm() < skill.touch_distance() + 0.05 {
+            self.no_touch = Some(leader.id);
+        }
         let decision = if matches!(ctx.situation, Situation::Penalty { .. }) {
             attack::shoot_decision(world, ball.pos, leader.id, &self.config).unwrap_or(
                 Decision::Shoot {
@@ -631,7 +647,20 @@ impl Team {
         }
         self.pass = None;
         let _ = skill;
-        attack::decide(world, leader, ball, &self.config, self.planner.as_mut())
+        if let Some((id, d, since)) = self.held
+            && id == leader.id
+            && world.time - since < 0.8
+        {
+            return d;
+        }
+        let d = attack::decide(world, leader, ball, &self.config, self.planner.as_mut());
+        if matches!(d, Decision::Shoot { .. } | Decision::Clear { .. }) {
+            self.held = Some((leader.id, d, world.time));
+        }
+        if self.trace_robot.is_some() {
+            eprintln!("decide t={:.2} leader {} ball ({:.2},{:.2}): {d:?}", world.time, leader.id, ball.pos.x, ball.pos.y);
+        }
+        d
     }
 
     /// Ball placement: the placer stands on the target's side of the ball, facing it, takes it

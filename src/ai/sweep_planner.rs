@@ -49,7 +49,7 @@ impl CacopScorer for TeamScorer {
                 let open = features.open_angle * std::f32::consts::PI;
                 let near_touch = (f.half_width - p.y.abs()) < 0.5 || (f.half_length - p.x.abs()) < 0.4;
                 let near_own_goal = p.x < -f.half_length + f.defense_depth + 1.0;
-                0.35 * progress + 6.0 * open + 1.5 * features.time_margin - 0.4 * c.time
+                0.8 * progress + 5.0 * open + 1.0 * features.time_margin - 0.3 * c.time
                     - if near_touch { 1.0 } else { 0.0 }
                     - if near_own_goal { 2.0 } else { 0.0 }
                     - 0.3 * features.chip
