@@ -23,8 +23,11 @@ use super::frame::{Frame, Hit, Outcome};
 use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
-use crate::physics::{BallSample, time_1d, time_2d, time_2d_lower_bound};
+use crate::physics::{time_1d, time_2d, time_2d_lower_bound};
 use rayon::prelude::*;
+
+mod paths;
+use paths::{ALONG_PAD, Fallback, Path, PathTables};
 
 /// Relative and absolute slack (s) taken off every lower bound before it may reject.
 const REL_SLACK: f32 = 1e-4;
@@ -53,23 +56,21 @@ struct LineBound {
 /// The outcome of every action, in grid order. `speeds` = actions per direction.
 pub fn outcomes(frame: &Frame, actions: &[Action], speeds: usize) -> Vec<Outcome> {
     let mut out = vec![Outcome::default(); actions.len()];
-    out.par_chunks_mut(speeds.max(1))
-        .zip(actions.par_chunks(speeds.max(1)))
+    let speeds = speeds.max(1);
+    let paths = PathTables::new(frame, actions);
+    out.par_chunks_mut(speeds)
+        .zip(actions.par_chunks(speeds))
+        .enumerate()
         .for_each_init(
-            || (Vec::new(), Vec::new(), Vec::new(), Vec::new()),
-            |(samples, along, ours, theirs), (out, acts)| {
+            || (Fallback::default(), Vec::new(), Vec::new()),
+            |(fallback, ours, theirs), (chunk, (out, acts))| {
                 line_bounds(frame, acts[0].dir, ours, theirs);
-                for (o, a) in out.iter_mut().zip(acts) {
-                    frame.sample(a, samples);
-                    along.clear();
-                    along.extend(
-                        samples
-                            .iter()
-                            .map(|s: &BallSample| (s.pos - frame.origin).dot(&a.dir)),
-                    );
+                let (mut hint_ours, mut hint_theirs) = (None, None);
+                for (j, (o, a)) in out.iter_mut().zip(acts).enumerate() {
+                    let path = paths.path(frame, chunk * speeds + j, a, fallback);
                     *o = Outcome {
-                        ours: first_of_team(frame, samples, along, ours),
-                        theirs: first_of_team(frame, samples, along, theirs),
+                        ours: first_of_team(frame, &path, ours, &mut hint_ours),
+                        theirs: first_of_team(frame, &path, theirs, &mut hint_theirs),
                     };
                 }
             },
@@ -86,7 +87,10 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
         let perp = u.x * w.y - u.y * w.x;
         let v_perp = u.x * r.vel.y - u.y * r.vel.x;
         let vcap = (r.vel.norm_squared() + r.vmax * r.vmax).sqrt();
-        let t_perp = shrink(time_1d(-perp, v_perp, vcap, r.amax));
+        // Samples lie within ALONG_PAD of the line: the bound at the nearest such offset.
+        let stop = v_perp * v_perp.abs() / (2.0 * r.amax);
+        let x = stop.max(-perp - ALONG_PAD).min(-perp + ALONG_PAD);
+        let t_perp = shrink(time_1d(x, v_perp, vcap, r.amax));
         let k_min = if t_perp > 0.0 {
             (t_perp / frame.dt).ceil().min(u32::MAX as f32) as u32
         } else {
@@ -210,6 +214,21 @@ fn alpha_decides(d: Vec2, v: Vec2, vmax: f32, amax: f32, tk: f32) -> Option<bool
     Some(best_t <= tk)
 }
 
+/// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
+/// straight line to `p` with the limits (V, amax) of the line bounds. For the rest rule,
+/// which has no lower-bound screen of its own.
+#[inline]
+fn rest_lower_bound(r: &super::frame::SweepRobot, p: Vec2, vcap: f32) -> f32 {
+    let d = p - r.pos;
+    let dist = d.norm();
+    let v_along = if dist > 0.0 {
+        r.vel.dot(&d) / dist
+    } else {
+        0.0
+    };
+    shrink(time_1d(dist, v_along, vcap, r.amax))
+}
+
 /// The α search's limits (as in `physics::bangbang`).
 const ALPHA_TOL: f32 = 1e-4;
 const ALPHA_MAX_ITER: usize = 40;
@@ -221,27 +240,32 @@ const BLOCK: usize = 8;
 #[inline]
 fn scan(
     frame: &Frame,
-    samples: &[BallSample],
-    along: &[f32],
+    path: &Path,
     b: &LineBound,
     r: &super::frame::SweepRobot,
     start: usize,
     end: usize,
 ) -> Option<Hit> {
+    // Where the robot would stop along the line if it braked now, relative to it.
+    let stop = b.v_along * b.v_along.abs() / (2.0 * r.amax);
     for k in start..end {
-        let s = &samples[k];
-        if !s.reachable {
+        if !path.reach[k] {
             continue;
         }
         let tk = k as f32 * frame.dt;
-        if shrink(time_1d(along[k] - b.along, b.v_along, b.vcap, r.amax)) > tk {
+        // The along-line bound at the offset within ALONG_PAD of the table's that is nearest
+        // the stop point (time_1d grows away from it).
+        let x = path.along[k] - b.along;
+        let x = stop.max(x - ALONG_PAD).min(x + ALONG_PAD);
+        if shrink(time_1d(x, b.v_along, b.vcap, r.amax)) > tk {
             continue;
         }
-        if reaches_by(r.pos, r.vel, s.pos, r.vmax, r.amax, tk) {
+        let p = path.pos(k);
+        if reaches_by(r.pos, r.vel, p, r.vmax, r.amax, tk) {
             return Some(Hit {
                 id: b.id,
                 k: k as u32,
-                point: s.pos,
+                point: p,
             });
         }
     }
@@ -249,24 +273,62 @@ fn scan(
 }
 
 /// The team's first interceptor (earliest step, then lowest id) by branch and bound.
+///
+/// `hint` (an index into `team`: the previous speed's winner) is searched first: its hit
+/// usually bounds every other robot's search at once. The order of the visits changes nothing
+/// in the answer (each robot is only cut where it provably cannot beat the best so far); it is
+/// updated to this action's winner.
 fn first_of_team(
     frame: &Frame,
-    samples: &[BallSample],
-    along: &[f32],
+    path: &Path,
     team: &[LineBound],
+    hint: &mut Option<usize>,
 ) -> Option<Hit> {
-    let n = samples.len();
-    if n == 0 {
+    if path.n == 0 {
+        *hint = None;
         return None;
     }
-    let dt = frame.dt;
+    let first = hint.filter(|&i| i < team.len());
     let mut best: Option<Hit> = None;
-    for b in team {
+    let mut winner = None;
+    if let Some(i) = first {
+        best = search_robot(frame, path, &team[i], None);
+        if best.is_some() {
+            winner = Some(i);
+        }
+    }
+    for (i, b) in team.iter().enumerate() {
+        if Some(i) == first {
+            continue;
+        }
+        if let Some(h) = best {
+            // Sorted by (k_min, id): this robot and every later one lose.
+            if (b.k_min, b.id) > (h.k, h.id) {
+                break;
+            }
+        }
+        if let Some(h) = search_robot(frame, path, b, best) {
+            best = Some(h);
+            winner = Some(i);
+        }
+    }
+    *hint = winner;
+    best
+}
+
+/// The first interception of robot `b` if it beats `best` (earlier step, or the same step and
+/// a lower id); `None` when it provably does not.
+#[inline]
+fn search_robot(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> Option<Hit> {
+    let n = path.n;
+    let along = path.along;
+    let dt = frame.dt;
+    {
         // Steps at or beyond this cannot win; u64 avoids overflow at u32::MAX.
         let bound: u64 = match best {
             Some(h) => {
                 if (b.k_min, b.id) > (h.k, h.id) {
-                    break;
+                    return None;
                 }
                 h.k as u64 + (b.id < h.id) as u64
             }
@@ -287,13 +349,13 @@ fn first_of_team(
                 along[k].min(along[block_end - 1]),
                 along[k].max(along[block_end - 1]),
             );
-            let x = x_stop.clamp(s_lo, s_hi);
+            let x = x_stop.max(s_lo - ALONG_PAD).min(s_hi + ALONG_PAD);
             let t_last = (block_end - 1) as f32 * dt;
             if shrink(time_1d(x - b.along, b.v_along, b.vcap, r.amax)) > t_last {
                 k = block_end;
                 continue;
             }
-            if let Some(h) = scan(frame, samples, along, b, r, k, block_end) {
+            if let Some(h) = scan(frame, path, b, r, k, block_end) {
                 found = Some(h);
                 break;
             }
@@ -302,19 +364,20 @@ fn first_of_team(
         if found.is_none() && bound >= n as u64 {
             // Every path step is ruled out: the ball at rest may still be reached (the
             // definition in physics::intercept).
-            let last = samples[n - 1];
-            if last.at_rest && last.reachable {
+            if path.last_at_rest && path.reach[n - 1] {
+                let last_pos = path.pos(n - 1);
                 // k·dt ≥ T, so T > (bound − 1)·dt already loses.
                 let hopeless = bound != u64::MAX
-                    && alpha_decides(
-                        last.pos - r.pos,
-                        r.vel,
-                        r.vmax,
-                        r.amax,
-                        (bound - 1) as f32 * dt,
-                    ) == Some(false);
+                    && (rest_lower_bound(r, last_pos, b.vcap) > (bound - 1) as f32 * dt
+                        || alpha_decides(
+                            last_pos - r.pos,
+                            r.vel,
+                            r.vmax,
+                            r.amax,
+                            (bound - 1) as f32 * dt,
+                        ) == Some(false));
                 if !hopeless {
-                    let t = time_2d(r.pos, r.vel, last.pos, r.vmax, r.amax);
+                    let t = time_2d(r.pos, r.vel, last_pos, r.vmax, r.amax);
                     let k_rest = (n - 1) as u32;
                     let mut k = ((t / dt).ceil() as u32).max(k_rest);
                     if (k as f32) * dt < t {
@@ -324,15 +387,12 @@ fn first_of_team(
                         found = Some(Hit {
                             id: b.id,
                             k,
-                            point: last.pos,
+                            point: last_pos,
                         });
                     }
                 }
             }
         }
-        if found.is_some() {
-            best = found;
-        }
+        found
     }
-    best
 }
