@@ -172,7 +172,14 @@ impl Sweeper {
         let actions = self.grid.actions();
         let outcomes = match (self.backend, self.gpu.as_mut()) {
             (Backend::Reference, _) => reference::outcomes(&frame, actions),
-            (Backend::Gpu, Some(g)) => g.outcomes(&frame, actions),
+            (Backend::Gpu, Some(g)) => match g.outcomes(&frame, actions) {
+                Ok(o) => o,
+                Err(e) => {
+                    // A lost device: answer from the CPU this time, the next sweep retries.
+                    tracing::warn!("GPU sweep failed ({e:#}); using the CPU fast path");
+                    fast::outcomes(&frame, actions, self.grid.speeds as usize)
+                }
+            },
             _ => fast::outcomes(&frame, actions, self.grid.speeds as usize),
         };
         let t1 = Instant::now();
