@@ -12,3 +12,5 @@ pub mod io;
 pub mod physics;
 pub mod proto;
 pub mod world;
+pub mod pass;
+pub mod score;

@@ -30,6 +30,12 @@ enum Command {
     /// Inspect raw captures (u64 LE ns, u32 LE length, payload).
     #[command(subcommand)]
     Capture(tikitaka::cli::log::CaptureCommand),
+    /// Train the pass scorer (deep Q-learning).
+    #[command(subcommand)]
+    Train(tikitaka::cli::train::TrainCommand),
+    /// The paper's experiments (4 v 4 passing).
+    #[command(subcommand)]
+    Eval(tikitaka::cli::eval::EvalCommand),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +62,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
+        Command::Train(c) => tikitaka::cli::train::run(c, &config)?,
+        Command::Eval(c) => tikitaka::cli::eval::run(c, &config)?,
     }
     Ok(())
 }

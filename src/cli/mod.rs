@@ -2,7 +2,9 @@
 //! parsed arguments and explicit endpoints, so `main.rs` only parses and dispatches and tests
 //! can call the handlers directly.
 
+pub mod eval;
 pub mod log;
+pub mod train;
 
 use std::net::{Ipv4Addr, SocketAddrV4};
 

@@ -1,0 +1,96 @@
+//! `tikitaka eval 4v4`: the paper's passing experiment for one or both scorers.
+
+use crate::config::Config;
+use crate::score::episode::Defenders;
+use crate::score::eval::{EvalReport, evaluate};
+use crate::score::linear::LinearScorer;
+use crate::score::mlp::MlpScorer;
+
+#[derive(Debug, clap::Subcommand)]
+pub enum EvalCommand {
+    /// 4 attackers that only pass vs 4 defenders that only defend: completed-pass rate and
+    /// mean threat of the passes.
+    #[command(name = "4v4")]
+    FourVsFour(FourArgs),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ScorerChoice {
+    /// The one `[score] kind` names.
+    Config,
+    Linear,
+    Mlp,
+    /// Linear and MLP on the same starts.
+    Both,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct FourArgs {
+    #[arg(long, value_enum, default_value = "active")]
+    pub defenders: Defenders,
+    #[arg(long, default_value_t = 200)]
+    pub episodes: usize,
+    #[arg(long, value_enum, default_value = "config")]
+    pub scorer: ScorerChoice,
+    /// Seed of the starts and the kick noise.
+    #[arg(long, default_value_t = 2019)]
+    pub seed: u64,
+    /// Print JSON (one object, or an array for `--scorer both`).
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(cmd: EvalCommand, config: &Config) -> anyhow::Result<()> {
+    match cmd {
+        EvalCommand::FourVsFour(a) => four(a, config),
+    }
+}
+
+pub fn four(a: FourArgs, config: &Config) -> anyhow::Result<()> {
+    let c = &config.score;
+    let linear = || -> anyhow::Result<EvalReport> {
+        Ok(evaluate(
+            config,
+            &LinearScorer::from_config(c)?,
+            a.defenders,
+            a.episodes,
+            a.seed,
+        ))
+    };
+    let mlp = || -> anyhow::Result<EvalReport> {
+        let s = MlpScorer::load(&c.resolved_model_path(), &c.hidden)?;
+        Ok(evaluate(config, &s, a.defenders, a.episodes, a.seed))
+    };
+    let reports = match a.scorer {
+        ScorerChoice::Linear => vec![linear()?],
+        ScorerChoice::Mlp => vec![mlp()?],
+        ScorerChoice::Both => vec![linear()?, mlp()?],
+        ScorerChoice::Config => match c.kind {
+            crate::config::ScorerKind::Linear => vec![linear()?],
+            crate::config::ScorerKind::Mlp => vec![mlp()?],
+        },
+    };
+    if a.json {
+        let text = if reports.len() == 1 {
+            serde_json::to_string_pretty(&reports[0])?
+        } else {
+            serde_json::to_string_pretty(&reports)?
+        };
+        println!("{text}");
+    } else {
+        for r in &reports {
+            println!(
+                "{:<6} vs {:?} defenders: {} episodes, {}/{} passes completed ({:.1} %), mean threat {:.4} (planned {:.4})",
+                r.scorer,
+                r.defenders,
+                r.episodes,
+                r.completed,
+                r.attempted,
+                100.0 * r.completed_rate,
+                r.mean_threat,
+                r.mean_planned_threat
+            );
+        }
+    }
+    Ok(())
+}
