@@ -2,7 +2,8 @@
 
 use crate::config::Config;
 use crate::score::episode::Defenders;
-use crate::score::eval::{EvalReport, evaluate};
+use crate::score::episode::EpisodeParams;
+use crate::score::eval::{EvalReport, evaluate_with};
 use crate::score::linear::LinearScorer;
 use crate::score::mlp::MlpScorer;
 
@@ -35,6 +36,15 @@ pub struct FourArgs {
     /// Seed of the starts and the kick noise.
     #[arg(long, default_value_t = 2019)]
     pub seed: u64,
+    /// Kick direction noise, standard deviation (degrees).
+    #[arg(long, default_value_t = 1.0)]
+    pub dir_noise_deg: f32,
+    /// Kick speed noise, relative standard deviation.
+    #[arg(long, default_value_t = 0.03)]
+    pub speed_noise: f32,
+    /// Keep CACOPs whose ball passes within an opponent's reach (no body check).
+    #[arg(long)]
+    pub no_body_check: bool,
     /// Print JSON (one object, or an array for `--scorer both`).
     #[arg(long)]
     pub json: bool,
@@ -48,18 +58,17 @@ pub fn run(cmd: EvalCommand, config: &Config) -> anyhow::Result<()> {
 
 pub fn four(a: FourArgs, config: &Config) -> anyhow::Result<()> {
     let c = &config.score;
+    let mut params = EpisodeParams::new(a.defenders);
+    params.dir_noise = a.dir_noise_deg.to_radians();
+    params.speed_noise = a.speed_noise;
+    params.body_check = !a.no_body_check;
     let linear = || -> anyhow::Result<EvalReport> {
-        Ok(evaluate(
-            config,
-            &LinearScorer::from_config(c)?,
-            a.defenders,
-            a.episodes,
-            a.seed,
-        ))
+        let s = LinearScorer::from_config(c)?;
+        Ok(evaluate_with(config, &s, &params, a.episodes, a.seed))
     };
     let mlp = || -> anyhow::Result<EvalReport> {
         let s = MlpScorer::load(&c.resolved_model_path(), &c.hidden)?;
-        Ok(evaluate(config, &s, a.defenders, a.episodes, a.seed))
+        Ok(evaluate_with(config, &s, &params, a.episodes, a.seed))
     };
     let reports = match a.scorer {
         ScorerChoice::Linear => vec![linear()?],
@@ -80,7 +89,7 @@ pub fn four(a: FourArgs, config: &Config) -> anyhow::Result<()> {
     } else {
         for r in &reports {
             println!(
-                "{:<6} vs {:?} defenders: {} episodes, {}/{} passes completed ({:.1} %), mean threat {:.4} (planned {:.4})",
+                "{:<6} vs {:?} defenders: {} episodes, {}/{} passes completed ({:.1} %), mean threat {:.4} (planned {:.4}); lost: {} intercepted, {} out, {} defense area, {} timeout",
                 r.scorer,
                 r.defenders,
                 r.episodes,
@@ -88,7 +97,11 @@ pub fn four(a: FourArgs, config: &Config) -> anyhow::Result<()> {
                 r.attempted,
                 100.0 * r.completed_rate,
                 r.mean_threat,
-                r.mean_planned_threat
+                r.mean_planned_threat,
+                r.lost_intercepted,
+                r.lost_out,
+                r.lost_defense_area,
+                r.lost_timeout
             );
         }
     }

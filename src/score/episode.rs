@@ -18,7 +18,7 @@ use crate::config::{Config, KickMode};
 use crate::geometry::{Field, Vec2};
 use crate::pass::{Cacop, Sweeper};
 use crate::physics::ball::{ChipBall, StraightBall};
-use crate::physics::bangbang::Traj2d;
+use crate::physics::bangbang::{Traj2d, time_2d, time_2d_lower_bound};
 use crate::physics::intercept::{FieldBounds, intercept, sample_chip, sample_straight};
 use crate::world::{Ball, Robot, World};
 use rand::{Rng, SeedableRng};
@@ -49,6 +49,9 @@ pub struct EpisodeParams {
     /// Time the leader needs to control the ball before the next kick (s); active defenders
     /// mark meanwhile.
     pub control: f32,
+    /// Drop CACOPs whose ball passes within an opponent's reach (robot + ball radius) before
+    /// the receiver gets it, see [`body_safe`].
+    pub body_check: bool,
 }
 
 impl EpisodeParams {
@@ -56,10 +59,11 @@ impl EpisodeParams {
         Self {
             defenders,
             passes: 4,
-            dir_noise: 1.5f32.to_radians(),
-            speed_noise: 0.05,
+            dir_noise: 1.0f32.to_radians(),
+            speed_noise: 0.03,
             reaction: 0.1,
             control: 0.3,
+            body_check: true,
         }
     }
 }
@@ -75,7 +79,24 @@ pub struct Step {
     /// Where the ball ended (caught, or where it was when lost).
     pub end: Vec2,
     pub outcome: Outcome,
+    /// Why the ball was lost (`None` when received).
+    pub loss: Option<Loss>,
     pub reward: f32,
+}
+
+/// How a pass was lost.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Loss {
+    /// A defender touched it first.
+    Intercepted,
+    /// It left the field.
+    Out,
+    /// Our robot would have caught it inside the opponent defense area, where attackers may
+    /// not touch it.
+    DefenseArea,
+    /// Nobody got it within 8 s.
+    Timeout,
 }
 
 impl Step {
@@ -132,14 +153,21 @@ pub fn play(
         if result.cacops.is_empty() {
             break;
         }
-        let features: Vec<FeatureVec> = result
-            .cacops
+        let result_cacops: Vec<Cacop> = if params.body_check {
+            body_safe(config, &world, result.cacops)
+        } else {
+            result.cacops
+        };
+        if result_cacops.is_empty() {
+            break;
+        }
+        let features: Vec<FeatureVec> = result_cacops
             .iter()
             .map(|c| c.features.to_array())
             .collect();
-        let chosen = choose(&result.cacops, &features, rng).min(features.len() - 1);
-        let cacop = &result.cacops[chosen];
-        let (outcome, end, catcher) = execute(config, &mut world, leader, cacop, params, rng);
+        let chosen = choose(&result_cacops, &features, rng).min(features.len() - 1);
+        let cacop = &result_cacops[chosen];
+        let (outcome, loss, end, catcher) = execute(config, &mut world, leader, cacop, params, rng);
         let reward = reward::reward(&world.field, end, outcome);
         steps.push(Step {
             candidates: features,
@@ -147,6 +175,7 @@ pub fn play(
             planned: Vec2::new(cacop.point[0], cacop.point[1]),
             end,
             outcome,
+            loss,
             reward,
         });
         if reward::is_terminal(outcome) {
@@ -219,6 +248,65 @@ fn mark(config: &Config, world: &mut World, leader: u32, time: f32) {
     }
 }
 
+/// The CACOPs that stay feasible when opponents need only to touch the ball with their body:
+/// the sweep's interception asks an opponent to bring its centre onto the ball, so a defender
+/// standing 10 cm from the pass line counts as too slow although the ball runs into it. Here an
+/// opponent gets the ball at step j when it can reach the point `reach` short of the ball
+/// (bang-bang time) by j·Δt plus the sweep's margin, at any step up to the receiver's.
+pub fn body_safe(config: &Config, world: &World, cacops: Vec<Cacop>) -> Vec<Cacop> {
+    let params_ball = crate::pass::frame::ball_params(config);
+    let origin = world.ball.map_or(Vec2::zeros(), |b| b.pos);
+    let dt = config.pass.dt;
+    let height = config.robot.height;
+    let reach = config.robot.radius + crate::pass::features::BALL_RADIUS;
+    let lim = config.opponent_limits();
+    let margin = config.pass.margin;
+    let bounds = FieldBounds {
+        half_length: world.field.half_length,
+        half_width: world.field.half_width,
+    };
+    let mut samples = Vec::new();
+    cacops
+        .into_iter()
+        .filter(|c| {
+            let a = c.action;
+            match a.mode {
+                KickMode::Flat => sample_straight(
+                    &StraightBall::kicked(&params_ball, origin, a.dir * a.speed),
+                    dt,
+                    &bounds,
+                    &mut samples,
+                ),
+                KickMode::Chip => sample_chip(
+                    &ChipBall::kicked(&params_ball, origin, a.dir, a.speed),
+                    dt,
+                    &bounds,
+                    height,
+                    &mut samples,
+                ),
+            }
+            let upto = (c.k as usize + 1).min(samples.len());
+            !samples[..upto].iter().enumerate().any(|(j, s)| {
+                s.reachable
+                    && world.theirs.iter().any(|d| {
+                        let t = j as f32 * dt + margin;
+                        let gap = s.pos - d.pos;
+                        let dist = gap.norm();
+                        if dist <= reach {
+                            return true;
+                        }
+                        let p = s.pos - gap / dist * reach;
+                        time_2d_lower_bound(d.pos, d.vel, p, lim.vel_max, lim.acc_max) <= t
+                            && time_2d(d.pos, d.vel, p, lim.vel_max, lim.acc_max) <= t
+                    })
+            })
+        })
+        .collect()
+}
+
+/// Steps between re-aims of the moving robots.
+const REPLAN_STEPS: u32 = 3;
+
 fn gauss(rng: &mut ChaCha8Rng) -> f32 {
     // Box–Muller.
     let u1: f32 = rng.random_range(f32::EPSILON..1.0);
@@ -251,7 +339,7 @@ fn execute(
     cacop: &Cacop,
     params: &EpisodeParams,
     rng: &mut ChaCha8Rng,
-) -> (Outcome, Vec2, u32) {
+) -> (Outcome, Option<Loss>, Vec2, u32) {
     let params_ball = crate::pass::frame::ball_params(config);
     let origin = world.ball.map_or(Vec2::zeros(), |b| b.pos);
     let a = cacop.action;
@@ -283,14 +371,16 @@ fn execute(
     let react_step = (params.reaction / dt).round() as u32;
     let max_steps = (8.0 / dt) as u32;
     let mut samples = Vec::new();
+    match &flight {
+        Flight::Flat(b) => sample_straight(b, dt, &bounds, &mut samples),
+        Flight::Chip(b) => sample_chip(b, dt, &bounds, height, &mut samples),
+    }
     for k in 1..=max_steps {
         let t = k as f32 * dt;
-        if k == react_step.max(1) {
-            // Ball samples from now on, for the interceptions of the real ball.
-            match &flight {
-                Flight::Flat(b) => sample_straight(b, dt, &bounds, &mut samples),
-                Flight::Chip(b) => sample_chip(b, dt, &bounds, height, &mut samples),
-            }
+        // From the reaction time on, every few steps: the receiver (and a teammate who is the
+        // quicker option near the plan) and the active defenders re-aim at their first
+        // interception of the real ball from where they are.
+        if k >= react_step.max(1) && (k - react_step.max(1)) % REPLAN_STEPS == 0 {
             let from = (k as usize).min(samples.len());
             let rest = &samples[from..];
             for (r, tgt) in world.ours.iter().zip(targets.iter_mut()) {
@@ -300,8 +390,7 @@ fn execute(
                 if let Some(i) =
                     intercept(rest, dt, r.pos, r.vel, ours_lim.vel_max, ours_lim.acc_max)
                 {
-                    // Non-receivers only join when they are the quicker option.
-                    if r.id == cacop.receiver || tgt.is_none() && (i.point - planned).norm() < 1.0 {
+                    if r.id == cacop.receiver || tgt.is_some() || (i.point - planned).norm() < 1.0 {
                         *tgt = Some(i.point);
                     }
                 }
@@ -330,30 +419,51 @@ fn execute(
                 advance(d, *p, theirs_lim.vel_max, theirs_lim.acc_max, dt);
             }
         }
+        let prev = world.ball.map_or(origin, |b| b.pos);
         let (ball, low) = flight.at(t, height);
         world.ball = Some(Ball::at_rest(ball));
         if !world.field.contains(ball, 0.0) {
-            return (Outcome::Lost, ball, leader);
+            return (Outcome::Lost, Some(Loss::Out), ball, leader);
         }
         if !low {
             continue;
         }
-        // Defenders first: a tie is theirs.
-        if world.theirs.iter().any(|d| (d.pos - ball).norm() <= reach) {
-            return (Outcome::Lost, ball, leader);
+        // Touches along the ball's path this step (no tunnelling); defenders first: a tie is
+        // theirs.
+        if world
+            .theirs
+            .iter()
+            .any(|d| dist_to_segment(d.pos, prev, ball) <= reach)
+        {
+            return (Outcome::Lost, Some(Loss::Intercepted), ball, leader);
         }
         // The leader's own body does not catch the ball it just kicked.
         if let Some(r) = world
             .ours
             .iter()
             .filter(|r| r.id != leader || t > 0.5)
-            .find(|r| (r.pos - ball).norm() <= reach)
+            .find(|r| dist_to_segment(r.pos, prev, ball) <= reach)
         {
-            return (Outcome::Received, ball, r.id);
+            if world.field.in_their_defense_area(ball, 0.0) {
+                return (Outcome::Lost, Some(Loss::DefenseArea), ball, leader);
+            }
+            return (Outcome::Received, None, ball, r.id);
         }
     }
     let end = world.ball.map_or(origin, |b| b.pos);
-    (Outcome::Lost, end, leader)
+    (Outcome::Lost, Some(Loss::Timeout), end, leader)
+}
+
+/// Distance from `p` to the segment `a`–`b`.
+fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + ab * t - p).norm()
 }
 
 fn advance(r: &mut Robot, target: Vec2, vmax: f32, amax: f32, dt: f32) {

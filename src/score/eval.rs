@@ -2,7 +2,7 @@
 //! defend; the completed-pass rate and the mean threat of the passes, per scorer, on the same
 //! seeded starts (so two scorers are compared on identical situations).
 
-use super::episode::{self, Defenders, EpisodeParams, Step};
+use super::episode::{self, Defenders, EpisodeParams, Loss, Step};
 use super::reward::Outcome;
 use super::{Scorer, argmax};
 use crate::config::{Config, SweepBackend};
@@ -25,6 +25,11 @@ pub struct EvalReport {
     pub mean_threat: f64,
     /// Mean e^(−x/4.33) at the planned point of every attempted pass (how ambitious).
     pub mean_planned_threat: f64,
+    /// Lost passes by cause.
+    pub lost_intercepted: usize,
+    pub lost_out: usize,
+    pub lost_defense_area: usize,
+    pub lost_timeout: usize,
 }
 
 /// Sums up played episodes.
@@ -47,7 +52,12 @@ pub fn report(
             x / attempted as f64
         }
     };
+    let lost = |l: Loss| steps.iter().filter(|s| s.loss == Some(l)).count();
     EvalReport {
+        lost_intercepted: lost(Loss::Intercepted),
+        lost_out: lost(Loss::Out),
+        lost_defense_area: lost(Loss::DefenseArea),
+        lost_timeout: lost(Loss::Timeout),
         scorer: scorer.to_string(),
         defenders,
         episodes: episodes.len(),
@@ -104,7 +114,20 @@ pub fn run<S: Scorer + Clone + Sync>(
         .collect()
 }
 
-/// [`run`] and [`report`] in one.
+/// [`run`] and [`report`] in one, with explicit episode knobs.
+pub fn evaluate_with<S: Scorer + Clone + Sync>(
+    config: &Config,
+    scorer: &S,
+    params: &EpisodeParams,
+    episodes: usize,
+    seed: u64,
+) -> EvalReport {
+    let played = run(config, scorer, params, episodes, seed);
+    let field = crate::geometry::Field::from_config(&config.field);
+    report(scorer.name(), params.defenders, &played, &field)
+}
+
+/// [`run`] and [`report`] in one, default episode knobs.
 pub fn evaluate<S: Scorer + Clone + Sync>(
     config: &Config,
     scorer: &S,
