@@ -368,7 +368,7 @@ pub struct ScoreConfig {
 impl Default for ScoreConfig {
     fn default() -> Self {
         Self {
-            kind: ScorerKind::Linear,
+            kind: ScorerKind::Mlp,
             weights: vec![-0.5, 1.0, 1.5, -1.0, -0.3, 0.8, 0.0, 0.0, 0.0],
             bias: 0.0,
             model: PathBuf::from("models/score_mlp.bpk"),

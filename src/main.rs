@@ -36,6 +36,9 @@ enum Command {
     /// The paper's experiments (4 v 4 passing).
     #[command(subcommand)]
     Eval(tikitaka::cli::eval::EvalCommand),
+    /// Figures over the field (the paper's Fig. 6: `passscore`).
+    #[command(subcommand)]
+    Heatmap(tikitaka::cli::eval::HeatmapCommand),
 }
 
 fn main() -> ExitCode {
@@ -64,6 +67,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
         Command::Train(c) => tikitaka::cli::train::run(c, &config)?,
         Command::Eval(c) => tikitaka::cli::eval::run(c, &config)?,
+        Command::Heatmap(c) => tikitaka::cli::eval::heatmap(c, &config)?,
     }
     Ok(())
 }

@@ -107,3 +107,53 @@ pub fn four(a: FourArgs, config: &Config) -> anyhow::Result<()> {
     }
     Ok(())
 }
+
+#[derive(Debug, clap::Subcommand)]
+pub enum HeatmapCommand {
+    /// The paper's Fig. 6: the score of each best interception point over the field.
+    Passscore(PassscoreArgs),
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct PassscoreArgs {
+    /// Scene file (TOML, see `pass::scene`); a random 4 v 4 start when absent.
+    #[arg(long)]
+    pub scene: Option<std::path::PathBuf>,
+    /// Seed of the random start when no scene is given.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long, value_enum, default_value = "config")]
+    pub scorer: ScorerChoice,
+    #[arg(long, default_value = "passscore.png")]
+    pub out: std::path::PathBuf,
+}
+
+pub fn heatmap(cmd: HeatmapCommand, config: &Config) -> anyhow::Result<()> {
+    let HeatmapCommand::Passscore(a) = cmd;
+    let field = crate::geometry::Field::from_config(&config.field);
+    let (world, leader) = match &a.scene {
+        Some(p) => {
+            let s = crate::pass::Scene::load(p, field)?;
+            (s.world, s.leader)
+        }
+        None => (crate::score::episode::random_4v4(a.seed, &field), 0),
+    };
+    let mut sweeper = crate::pass::Sweeper::with_backend(config, crate::config::SweepBackend::Cpu);
+    let cacops = sweeper.sweep(&world, leader)?.cacops;
+    let mut scorer: Box<dyn crate::score::Scorer> = match a.scorer {
+        ScorerChoice::Linear => Box::new(LinearScorer::from_config(&config.score)?),
+        ScorerChoice::Mlp => Box::new(MlpScorer::load(
+            &config.score.resolved_model_path(),
+            &config.score.hidden,
+        )?),
+        ScorerChoice::Config | ScorerChoice::Both => crate::score::from_config(config)?,
+    };
+    crate::score::heatmap::draw(&world, &cacops, scorer.as_mut(), &a.out)?;
+    println!(
+        "{}: {} CACOPs scored by {}",
+        a.out.display(),
+        cacops.len(),
+        scorer.name()
+    );
+    Ok(())
+}

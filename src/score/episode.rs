@@ -471,3 +471,113 @@ fn advance(r: &mut Robot, target: Vec2, vmax: f32, amax: f32, dt: f32) {
     r.pos = traj.pos(dt);
     r.vel = traj.vel(dt);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::SweepBackend;
+    use crate::pass::{ActionGrid, Sweeper};
+
+    fn scene(defender: Vec2) -> World {
+        let field = Field::default();
+        let mut w = World::empty(field);
+        w.ours.push(Robot::at_rest(0, Vec2::new(-2.0, 0.0), 0.0));
+        w.ours.push(Robot::at_rest(1, Vec2::new(1.0, 0.0), 0.0));
+        w.theirs.push(Robot::at_rest(0, defender, 0.0));
+        w.ball = Some(Ball::at_rest(Vec2::new(-1.91, 0.0)));
+        w
+    }
+
+    #[test]
+    fn body_check_drops_passes_that_run_into_a_defender() {
+        let config = Config::builtin().unwrap();
+        let mut sweeper = Sweeper::with_backend(&config, SweepBackend::Cpu);
+        // A defender 8 cm off the straight line to robot 1: its body blocks the direct pass.
+        let w = scene(Vec2::new(-0.5, 0.08));
+        let all = sweeper.sweep(&w, 0).unwrap().cacops;
+        let safe = body_safe(&config, &w, all.clone());
+        assert!(safe.len() < all.len(), "{} of {}", safe.len(), all.len());
+        // Flat only: a chip flies over the body.
+        let through = |c: &Cacop| {
+            c.receiver == 1
+                && c.action.mode == KickMode::Flat
+                && c.action.dir.y.abs() < 0.02
+                && c.action.dir.x > 0.0
+        };
+        assert!(
+            all.iter().any(through),
+            "the sweep keeps a direct pass past the body"
+        );
+        assert!(!safe.iter().any(through), "the body check removes it");
+        // Far off the lines it removes only passes towards it; with no opponent, nothing.
+        let w = scene(Vec2::new(-0.5, 3.5));
+        let all = sweeper.sweep(&w, 0).unwrap().cacops;
+        let kept = body_safe(&config, &w, all.clone()).len();
+        assert!(
+            kept < all.len() && kept * 100 > all.len() * 95,
+            "{kept} of {}",
+            all.len()
+        );
+        let mut w = scene(Vec2::new(-0.5, 3.5));
+        w.theirs.clear();
+        let all = sweeper.sweep(&w, 0).unwrap().cacops;
+        assert_eq!(body_safe(&config, &w, all.clone()).len(), all.len());
+    }
+
+    #[test]
+    fn an_open_pass_is_completed_and_chains_into_transitions() {
+        let mut config = Config::builtin().unwrap();
+        config.pass.directions = 64;
+        config.pass.speeds = 8;
+        let grid = ActionGrid::from_config(&config);
+        let mut sweeper = Sweeper::with_grid(&config, SweepBackend::Cpu, grid);
+        let mut params = EpisodeParams::new(Defenders::Static);
+        params.passes = 3;
+        params.dir_noise = 0.0;
+        params.speed_noise = 0.0;
+        let w = scene(Vec2::new(-4.0, 3.5));
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        // Always the quickest pass.
+        let steps = play(
+            &config,
+            &mut sweeper,
+            w,
+            0,
+            &params,
+            &mut rng,
+            &mut |c, _, _| {
+                (0..c.len())
+                    .min_by(|&a, &b| c[a].time.total_cmp(&c[b].time))
+                    .unwrap()
+            },
+        );
+        assert_eq!(steps.len(), 3, "three passes back and forth");
+        assert!(
+            steps.iter().all(|s| s.outcome == Outcome::Received),
+            "{steps:?}"
+        );
+        let ts = transitions(&steps);
+        assert_eq!(ts.len(), 3);
+        assert_eq!(ts[0].next_candidates, steps[1].candidates);
+        assert!(!ts[0].done && ts[2].next_candidates.is_empty());
+        for (t, s) in ts.iter().zip(&steps) {
+            assert_eq!(t.state, s.features());
+            assert!((t.reward - reward::threat(&Field::default(), s.end)).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn starts_are_reproducible() {
+        let f = Field::default();
+        assert_eq!(random_4v4(3, &f), random_4v4(3, &f));
+        assert_ne!(random_4v4(3, &f), random_4v4(4, &f));
+        let w = random_4v4(3, &f);
+        assert_eq!((w.ours.len(), w.theirs.len()), (4, 4));
+        assert!(
+            w.ours
+                .iter()
+                .chain(&w.theirs)
+                .all(|r| f.contains(r.pos, 0.0))
+        );
+    }
+}

@@ -8,7 +8,7 @@
 //! time). A test holds it equal to burn's forward pass within 1e-5.
 
 use super::{FeatureVec, N, Scorer};
-use burn::module::{Module, Param};
+use burn::module::{Module, Param, ParamId};
 use burn::nn::Linear;
 use burn::tensor::{Device, Tensor, TensorData, activation::relu};
 use rand::Rng;
@@ -27,12 +27,13 @@ impl QNet {
         let widths = widths(hidden);
         let layers = widths
             .windows(2)
-            .map(|w| {
+            .enumerate()
+            .map(|(i, w)| {
                 let (d_in, d_out) = (w[0], w[1]);
                 let k = (1.0 / d_in as f32).sqrt();
                 let weight: Vec<f32> = (0..d_in * d_out).map(|_| rng.random_range(-k..k)).collect();
                 let bias: Vec<f32> = (0..d_out).map(|_| rng.random_range(-k..k)).collect();
-                linear_from(&weight, &bias, d_in, d_out, device)
+                linear_from(i, &weight, &bias, d_in, d_out, device)
             })
             .collect();
         Self { layers }
@@ -43,7 +44,8 @@ impl QNet {
         let layers = fast
             .layers
             .iter()
-            .map(|l| linear_from(&l.weight, &l.bias, l.d_in, l.d_out, device))
+            .enumerate()
+            .map(|(i, l)| linear_from(i, &l.weight, &l.bias, l.d_in, l.d_out, device))
             .collect();
         Self { layers }
     }
@@ -103,13 +105,23 @@ pub fn widths(hidden: &[usize]) -> Vec<usize> {
     w
 }
 
-fn linear_from(weight: &[f32], bias: &[f32], d_in: usize, d_out: usize, device: &Device) -> Linear {
+/// Layer `index` with these weights. Parameter ids are fixed by position (not random), so a
+/// model file's bytes depend only on the weights: the same seed gives the same file.
+fn linear_from(
+    index: usize,
+    weight: &[f32],
+    bias: &[f32],
+    d_in: usize,
+    d_out: usize,
+    device: &Device,
+) -> Linear {
+    let mut w = Param::from_data(TensorData::new(weight.to_vec(), [d_in, d_out]), device);
+    w.id = ParamId::from(2 * index as u64 + 1);
+    let mut b = Param::from_data(TensorData::new(bias.to_vec(), [d_out]), device);
+    b.id = ParamId::from(2 * index as u64 + 2);
     Linear {
-        weight: Param::from_data(TensorData::new(weight.to_vec(), [d_in, d_out]), device),
-        bias: Some(Param::from_data(
-            TensorData::new(bias.to_vec(), [d_out]),
-            device,
-        )),
+        weight: w,
+        bias: Some(b),
     }
 }
 
@@ -359,6 +371,14 @@ mod tests {
         let path = dir.join("m.bpk");
         let net = QNet::init(&[16, 8], &mut ChaCha8Rng::seed_from_u64(9), &cpu());
         save(&net, &path).unwrap();
+        // Same weights, same bytes (parameter ids are positional, not random).
+        let twin = dir.join("twin.bpk");
+        save(
+            &QNet::init(&[16, 8], &mut ChaCha8Rng::seed_from_u64(9), &cpu()),
+            &twin,
+        )
+        .unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), std::fs::read(&twin).unwrap());
         let loaded = load(&path, &[16, 8]).unwrap();
         assert_eq!(loaded.export(), net.export());
         let mut s = MlpScorer::load(&path, &[16, 8]).unwrap();

@@ -10,6 +10,7 @@
 pub mod dqn;
 pub mod episode;
 pub mod eval;
+pub mod heatmap;
 pub mod linear;
 pub mod mlp;
 pub mod replay;
