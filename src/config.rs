@@ -29,10 +29,13 @@ pub struct Config {
     pub kick: KickConfig,
     pub ball: BallConfig,
     pub pass: PassConfig,
+    pub tracker: TrackerConfig,
+    pub game: GameConfig,
+    pub sim: SimConfig,
     pub score: ScoreConfig,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum TeamColor {
     Blue,
@@ -336,6 +339,279 @@ impl Default for PassConfig {
             margin: 0.1,
             goalie_receives_in_defense_area: false,
         }
+    }
+}
+
+/// The vision tracker (`world::tracker`): noise models, gates, timeouts, latency, kicks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrackerConfig {
+    pub vision_latency: f64,
+    pub max_clock_skew: f64,
+    pub field_margin: f32,
+    pub min_confidence: f32,
+    pub robot_timeout: f64,
+    pub ball_timeout: f64,
+    pub max_measurement_delay: f64,
+    pub robot_pos_noise: f32,
+    pub robot_angle_noise: f32,
+    pub robot_acc_noise: f32,
+    pub robot_angular_acc_noise: f32,
+    pub ball_pos_noise: f32,
+    pub ball_acc_noise: f32,
+    pub ball_acc_noise_near_robot: f32,
+    pub gate_sigmas: f32,
+    pub robot_gate_min: f32,
+    pub ball_gate_min: f32,
+    pub reinit_after: u32,
+    pub use_commands: bool,
+    pub kick_dv: f32,
+    pub kick_robot_distance: f32,
+    pub kick_fit_samples: u32,
+    pub kick_fit_tolerance: f32,
+    pub chip_min_height: f32,
+}
+
+impl Default for TrackerConfig {
+    fn default() -> Self {
+        Self {
+            vision_latency: 0.0,
+            max_clock_skew: 1.0,
+            field_margin: 0.3,
+            min_confidence: 0.1,
+            robot_timeout: 0.5,
+            ball_timeout: 1.0,
+            max_measurement_delay: 0.1,
+            robot_pos_noise: 0.003,
+            robot_angle_noise: 0.02,
+            robot_acc_noise: 4.0,
+            robot_angular_acc_noise: 30.0,
+            ball_pos_noise: 0.003,
+            ball_acc_noise: 2.0,
+            ball_acc_noise_near_robot: 30.0,
+            gate_sigmas: 5.0,
+            robot_gate_min: 0.15,
+            ball_gate_min: 0.3,
+            reinit_after: 5,
+            use_commands: true,
+            kick_dv: 0.8,
+            kick_robot_distance: 0.2,
+            kick_fit_samples: 4,
+            kick_fit_tolerance: 0.02,
+            chip_min_height: 0.05,
+        }
+    }
+}
+
+/// The referee state machine (`world::game`): the rule numbers it needs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GameConfig {
+    pub ball_moved_distance: f32,
+    pub free_kick_time: f64,
+    pub kickoff_time: f64,
+    pub stop_max_speed: f32,
+    pub stop_ball_distance: f32,
+}
+
+impl Default for GameConfig {
+    fn default() -> Self {
+        Self {
+            ball_moved_distance: 0.05,
+            free_kick_time: 10.0,
+            kickoff_time: 10.0,
+            stop_max_speed: 1.5,
+            stop_ball_distance: 0.5,
+        }
+    }
+}
+
+/// The embedded simulator (`tikitaka sim`, `tikitaka match`): its physics, vision and the
+/// automatic game controller. Defaults follow grSim's default configuration, so what works
+/// here works there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimConfig {
+    pub division: Division,
+    pub seed: u64,
+    pub step_hz: u32,
+    pub tick_hz: u32,
+    pub vel_max: f32,
+    pub acc_max: f32,
+    pub vel_max_w: f32,
+    pub acc_max_w: f32,
+    pub kick_max_speed: f32,
+    pub kick_efficiency: f32,
+    pub kick_speed_noise: f32,
+    pub kick_angle_noise: f32,
+    pub dribble_max_speed: f32,
+    pub dribble_max_turn: f32,
+    pub ball_radius: f32,
+    pub ball_robot_restitution: f32,
+    pub ball_wall_restitution: f32,
+    pub vision: SimVisionConfig,
+    pub referee: SimRefereeConfig,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            division: Division::A,
+            seed: 1,
+            step_hz: 120,
+            tick_hz: 60,
+            vel_max: 5.0,
+            acc_max: 4.0,
+            vel_max_w: 20.0,
+            acc_max_w: 50.0,
+            kick_max_speed: 10.0,
+            kick_efficiency: 0.97,
+            kick_speed_noise: 0.01,
+            kick_angle_noise: 0.005,
+            dribble_max_speed: 2.0,
+            dribble_max_turn: 8.0,
+            ball_radius: 0.0215,
+            ball_robot_restitution: 0.5,
+            ball_wall_restitution: 0.6,
+            vision: SimVisionConfig::default(),
+            referee: SimRefereeConfig::default(),
+        }
+    }
+}
+
+/// What the simulated SSL-Vision sends.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimVisionConfig {
+    pub cameras: u32,
+    pub overlap: f32,
+    pub geometry_every: u32,
+    pub pos_noise: f32,
+    pub angle_noise: f32,
+    pub drop_rate: f32,
+    pub latency: f32,
+}
+
+impl Default for SimVisionConfig {
+    fn default() -> Self {
+        Self {
+            cameras: 4,
+            overlap: 0.2,
+            geometry_every: 30,
+            pos_noise: 0.0,
+            angle_noise: 0.0,
+            drop_rate: 0.0,
+            latency: 0.0,
+        }
+    }
+}
+
+/// The automatic game controller that referees self-play.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimRefereeConfig {
+    pub half_seconds: f32,
+    pub half_time_seconds: f32,
+    pub prepare_seconds: f32,
+    pub stop_seconds: f32,
+    pub placement_seconds: f32,
+    pub free_kick_seconds: f32,
+    pub no_progress_seconds: f32,
+    pub keeper_hold_seconds: f32,
+    pub grace_seconds: f32,
+    pub send_referee: bool,
+}
+
+impl Default for SimRefereeConfig {
+    fn default() -> Self {
+        Self {
+            half_seconds: 300.0,
+            half_time_seconds: 10.0,
+            prepare_seconds: 3.0,
+            stop_seconds: 2.0,
+            placement_seconds: 30.0,
+            free_kick_seconds: 10.0,
+            no_progress_seconds: 10.0,
+            keeper_hold_seconds: 10.0,
+            grace_seconds: 2.0,
+            send_referee: true,
+        }
+    }
+}
+
+impl SimConfig {
+    fn validate(&self) -> Vec<(String, String)> {
+        let mut errors = Vec::new();
+        let mut check = |ok: bool, key: &str, message: String| {
+            if !ok {
+                errors.push((format!("sim.{key}"), message));
+            }
+        };
+        for (k, v) in [
+            ("vel_max", self.vel_max),
+            ("acc_max", self.acc_max),
+            ("vel_max_w", self.vel_max_w),
+            ("acc_max_w", self.acc_max_w),
+            ("kick_max_speed", self.kick_max_speed),
+            ("kick_efficiency", self.kick_efficiency),
+            ("dribble_max_speed", self.dribble_max_speed),
+            ("dribble_max_turn", self.dribble_max_turn),
+            ("ball_radius", self.ball_radius),
+            ("referee.half_seconds", self.referee.half_seconds),
+            ("referee.placement_seconds", self.referee.placement_seconds),
+            ("referee.free_kick_seconds", self.referee.free_kick_seconds),
+            ("referee.no_progress_seconds", self.referee.no_progress_seconds),
+            ("referee.keeper_hold_seconds", self.referee.keeper_hold_seconds),
+        ] {
+            check(v.is_finite() && v > 0.0, k, format!("must be a positive number, is {v}"));
+        }
+        for (k, v) in [
+            ("referee.half_time_seconds", self.referee.half_time_seconds),
+            ("referee.prepare_seconds", self.referee.prepare_seconds),
+            ("referee.stop_seconds", self.referee.stop_seconds),
+            ("referee.grace_seconds", self.referee.grace_seconds),
+            ("kick_speed_noise", self.kick_speed_noise),
+            ("kick_angle_noise", self.kick_angle_noise),
+            ("vision.overlap", self.vision.overlap),
+            ("vision.pos_noise", self.vision.pos_noise),
+            ("vision.angle_noise", self.vision.angle_noise),
+            ("vision.latency", self.vision.latency),
+        ] {
+            check(v.is_finite() && v >= 0.0, k, format!("must be >= 0, is {v}"));
+        }
+        check(
+            self.kick_efficiency <= 1.0,
+            "kick_efficiency",
+            format!("must be in (0, 1], is {}", self.kick_efficiency),
+        );
+        for (k, v) in [
+            ("ball_robot_restitution", self.ball_robot_restitution),
+            ("ball_wall_restitution", self.ball_wall_restitution),
+            ("vision.drop_rate", self.vision.drop_rate),
+        ] {
+            check((0.0..=1.0).contains(&v), k, format!("must be in [0, 1], is {v}"));
+        }
+        check(
+            (60..=10_000).contains(&self.step_hz),
+            "step_hz",
+            format!("must be 60..=10000 (a step of 1/60 s or smaller), is {}", self.step_hz),
+        );
+        check(
+            self.tick_hz >= 1 && self.step_hz % self.tick_hz == 0,
+            "tick_hz",
+            format!("must divide step_hz ({}), is {}", self.step_hz, self.tick_hz),
+        );
+        check(
+            matches!(self.vision.cameras, 1 | 2 | 4),
+            "vision.cameras",
+            format!("must be 1, 2 or 4, is {}", self.vision.cameras),
+        );
+        check(
+            self.vision.geometry_every >= 1,
+            "vision.geometry_every",
+            "must be >= 1".into(),
+        );
+        errors
     }
 }
 
@@ -661,11 +937,53 @@ impl Config {
             "pass.max_robots",
             format!("must be 1..=32, is {}", p.max_robots),
         );
+        check(p.margin >= 0.0, "pass.margin", format!("must be >= 0, is {}", p.margin));
+        let t = &self.tracker;
+        for (key, v) in [
+            ("tracker.max_clock_skew", t.max_clock_skew),
+            ("tracker.robot_timeout", t.robot_timeout),
+            ("tracker.ball_timeout", t.ball_timeout),
+            ("tracker.max_measurement_delay", t.max_measurement_delay),
+            ("tracker.robot_pos_noise", t.robot_pos_noise as f64),
+            ("tracker.robot_angle_noise", t.robot_angle_noise as f64),
+            ("tracker.robot_acc_noise", t.robot_acc_noise as f64),
+            ("tracker.robot_angular_acc_noise", t.robot_angular_acc_noise as f64),
+            ("tracker.ball_pos_noise", t.ball_pos_noise as f64),
+            ("tracker.ball_acc_noise", t.ball_acc_noise as f64),
+            ("tracker.ball_acc_noise_near_robot", t.ball_acc_noise_near_robot as f64),
+            ("tracker.gate_sigmas", t.gate_sigmas as f64),
+            ("tracker.robot_gate_min", t.robot_gate_min as f64),
+            ("tracker.ball_gate_min", t.ball_gate_min as f64),
+            ("tracker.kick_dv", t.kick_dv as f64),
+            ("tracker.kick_robot_distance", t.kick_robot_distance as f64),
+            ("tracker.kick_fit_tolerance", t.kick_fit_tolerance as f64),
+            ("tracker.chip_min_height", t.chip_min_height as f64),
+            ("game.ball_moved_distance", self.game.ball_moved_distance as f64),
+            ("game.free_kick_time", self.game.free_kick_time),
+            ("game.kickoff_time", self.game.kickoff_time),
+            ("game.stop_max_speed", self.game.stop_max_speed as f64),
+            ("game.stop_ball_distance", self.game.stop_ball_distance as f64),
+        ] {
+            check(v.is_finite() && v > 0.0, key, format!("must be a positive number, is {v}"));
+        }
         check(
-            p.margin >= 0.0,
-            "pass.margin",
-            format!("must be >= 0, is {}", p.margin),
+            t.vision_latency.is_finite() && (0.0..1.0).contains(&t.vision_latency),
+            "tracker.vision_latency",
+            format!("must be in [0, 1) s, is {}", t.vision_latency),
         );
+        check(t.field_margin >= 0.0, "tracker.field_margin", format!("must be >= 0, is {}", t.field_margin));
+        check(
+            (0.0..=1.0).contains(&t.min_confidence),
+            "tracker.min_confidence",
+            format!("must be in [0, 1], is {}", t.min_confidence),
+        );
+        check(t.reinit_after >= 1, "tracker.reinit_after", "must be >= 1".into());
+        check(
+            (3..=20).contains(&t.kick_fit_samples),
+            "tracker.kick_fit_samples",
+            format!("must be 3..=20, is {}", t.kick_fit_samples),
+        );
+        errors.extend(self.sim.validate());
         self.score.validate(&mut errors);
         errors
     }

@@ -1,5 +1,6 @@
 //! The `tikitaka` command line: one binary for the live team, the embedded simulator, the
-//! tools that read league files, and the measurements.
+//! tools that read league files, and the measurements. Each subcommand's handler lives in
+//! `tikitaka::cli::*` (or `tikitaka::live`); this file only parses and dispatches.
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -22,6 +23,17 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The live team: vision and referee in, commands out over the configured radio.
+    Run {
+        /// Stop after this many seconds (default: until Ctrl-C).
+        #[arg(long)]
+        seconds: Option<f64>,
+        /// Our colour, overriding `team.color`.
+        #[arg(long)]
+        color: Option<tikitaka::config::TeamColor>,
+    },
+    /// Play a whole match in the embedded simulator and print the result.
+    Match(tikitaka::cli::match_::MatchArgs),
     /// Print the effective configuration (defaults with --config files layered over them).
     Config,
     /// Inspect, record, replay and dump SSL log files.
@@ -30,15 +42,69 @@ enum Command {
     /// Inspect raw captures (u64 LE ns, u32 LE length, payload).
     #[command(subcommand)]
     Capture(tikitaka::cli::log::CaptureCommand),
-    /// Train the pass scorer (deep Q-learning).
+    /// Run the tracker over an SSL log or raw capture: merged frames and kicks (SI units).
+    Track {
+        file: PathBuf,
+        /// JSON lines (keys in docs/world.md) instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Our normalized frame (our goal at -x) instead of the vision frame.
+        #[arg(long)]
+        normalized: bool,
+    },
+    /// The feasible collaborative behaviour set of one scene: size, best CACOPs, time per sweep.
+    Sweep(SweepArgs),
+    /// Ball and interception models: `model ball`, `model intercept`.
+    Model(tikitaka::cli::model::ModelArgs),
+    /// Pictures: `heatmap intercept` (the paper's Fig. 2/3), `heatmap feasible` (Fig. 5).
+    Heatmap(tikitaka::cli::heatmap::HeatmapArgs),
+    /// Train the pass scorer (deep Q-learning in self-play).
     #[command(subcommand)]
     Train(tikitaka::cli::train::TrainCommand),
-    /// The paper's experiments (4 v 4 passing).
+    /// The paper's experiments: `eval 4v4` (passing), `eval passscore` (Fig. 6).
     #[command(subcommand)]
     Eval(tikitaka::cli::eval::EvalCommand),
-    /// Figures over the field (the paper's Fig. 6: `passscore`).
-    #[command(subcommand)]
-    Heatmap(tikitaka::cli::eval::HeatmapCommand),
+}
+
+#[derive(clap::Args)]
+struct SceneArgs {
+    /// Scene file (TOML: ball, leader, robots).
+    #[arg(long, conflicts_with = "random", required_unless_present = "random")]
+    scene: Option<PathBuf>,
+    /// A reproducible random 11 v 11 scene.
+    #[arg(long)]
+    random: Option<u64>,
+}
+
+impl SceneArgs {
+    fn source(&self) -> tikitaka::cli::sweep::SceneSource {
+        use tikitaka::cli::sweep::SceneSource;
+        match (&self.scene, self.random) {
+            (Some(p), _) => SceneSource::File(p.clone()),
+            (None, seed) => SceneSource::Random(seed.unwrap_or(0)),
+        }
+    }
+}
+
+#[derive(clap::Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Backend (default: config pass.backend).
+    #[arg(long, value_parser = ["auto", "cpu", "gpu", "reference"])]
+    backend: Option<String>,
+    /// Sweeps to time.
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
+    /// Also run the reference on the same scene and print the speed ratio.
+    #[arg(long)]
+    compare_reference: bool,
+    /// One JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Also write the scene as TOML to this file (e.g. to keep a --random scene).
+    #[arg(long)]
+    save_scene: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -60,14 +126,51 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
-    let config = Config::load(&cli.config)?;
+    let mut config = Config::load(&cli.config)?;
     match cli.command {
+        Command::Run { seconds, color } => {
+            if let Some(c) = color {
+                config.team.color = c;
+            }
+            let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
+            runtime.block_on(async {
+                tokio::select! {
+                    r = tikitaka::live::run(config, seconds) => r,
+                    _ = tokio::signal::ctrl_c() => Ok(()),
+                }
+            })?
+        }
+        Command::Match(a) => tikitaka::cli::match_::run(&a, &config)?,
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
+        Command::Track { file, json, normalized } => {
+            tikitaka::cli::track::run(&file, json, normalized, &config)?
+        }
+        Command::Sweep(a) => {
+            use tikitaka::config::SweepBackend as B;
+            let backend = a.backend.as_deref().map(|b| match b {
+                "cpu" => B::Cpu,
+                "gpu" => B::Gpu,
+                "reference" => B::Reference,
+                _ => B::Auto,
+            });
+            if let Some(p) = &a.save_scene {
+                tikitaka::cli::sweep::save_scene(&a.scene.source(), p, &config)?;
+            }
+            tikitaka::cli::sweep::sweep(
+                &a.scene.source(),
+                backend,
+                a.repeat,
+                a.compare_reference,
+                a.json,
+                &config,
+            )?
+        }
+        Command::Model(a) => tikitaka::cli::model::run(&a)?,
+        Command::Heatmap(a) => tikitaka::cli::heatmap::run(&a, &config)?,
         Command::Train(c) => tikitaka::cli::train::run(c, &config)?,
         Command::Eval(c) => tikitaka::cli::eval::run(c, &config)?,
-        Command::Heatmap(c) => tikitaka::cli::eval::heatmap(c, &config)?,
     }
     Ok(())
 }

@@ -13,6 +13,8 @@ pub enum EvalCommand {
     /// mean threat of the passes.
     #[command(name = "4v4")]
     FourVsFour(FourArgs),
+    /// The paper's Fig. 6: the score of each best interception point over the field.
+    Passscore(PassscoreArgs),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -53,6 +55,7 @@ pub struct FourArgs {
 pub fn run(cmd: EvalCommand, config: &Config) -> anyhow::Result<()> {
     match cmd {
         EvalCommand::FourVsFour(a) => four(a, config),
+        EvalCommand::Passscore(a) => passscore(a, config),
     }
 }
 
@@ -108,12 +111,6 @@ pub fn four(a: FourArgs, config: &Config) -> anyhow::Result<()> {
     Ok(())
 }
 
-#[derive(Debug, clap::Subcommand)]
-pub enum HeatmapCommand {
-    /// The paper's Fig. 6: the score of each best interception point over the field.
-    Passscore(PassscoreArgs),
-}
-
 #[derive(Debug, Clone, clap::Args)]
 pub struct PassscoreArgs {
     /// Scene file (TOML, see `pass::scene`); a random 4 v 4 start when absent.
@@ -128,8 +125,8 @@ pub struct PassscoreArgs {
     pub out: std::path::PathBuf,
 }
 
-pub fn heatmap(cmd: HeatmapCommand, config: &Config) -> anyhow::Result<()> {
-    let HeatmapCommand::Passscore(a) = cmd;
+/// `passscore` (meant to sit under `tikitaka heatmap` next to `intercept` and `feasible`).
+pub fn passscore(a: PassscoreArgs, config: &Config) -> anyhow::Result<()> {
     let field = crate::geometry::Field::from_config(&config.field);
     let (world, leader) = match &a.scene {
         Some(p) => {

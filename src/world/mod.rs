@@ -4,6 +4,17 @@
 //! The tracker (`tracker.rs`) builds `World` from vision; the referee state machine
 //! (`game.rs`) builds `Game`. The simulator and tests may build `World` directly.
 
+pub mod filter;
+pub mod frame;
+pub mod game;
+pub mod kick;
+pub mod tracker;
+
+pub use frame::Frame;
+pub use game::{Game, GameState, GameTracker, Owner};
+pub use kick::KickEvent;
+pub use tracker::Tracker;
+
 use crate::geometry::{Field, Vec2};
 
 /// One robot as the tracker sees it.
