@@ -32,6 +32,7 @@ pub struct Config {
     pub tracker: TrackerConfig,
     pub game: GameConfig,
     pub sim: SimConfig,
+    pub score: ScoreConfig,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -614,6 +615,105 @@ impl SimConfig {
     }
 }
 
+/// Which scorer values the feasible set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ScorerKind {
+    Linear,
+    Mlp,
+}
+
+/// `[score]`: the scorer of the feasible set and its learning (see `score::`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ScoreConfig {
+    pub kind: ScorerKind,
+    pub weights: Vec<f32>,
+    pub bias: f32,
+    pub model: PathBuf,
+    pub hidden: Vec<usize>,
+    pub gamma: f32,
+    pub lr: f64,
+    pub epsilon: f32,
+    pub batch: usize,
+    pub target_sync: usize,
+    pub replay_capacity: usize,
+    pub seed: u64,
+}
+
+impl Default for ScoreConfig {
+    fn default() -> Self {
+        Self {
+            kind: ScorerKind::Mlp,
+            weights: vec![-0.5, 1.0, 1.5, -1.0, -0.3, 0.8, 0.0, 0.0, 0.0],
+            bias: 0.0,
+            model: PathBuf::from("models/score_mlp.bpk"),
+            hidden: vec![32, 16],
+            gamma: 0.9,
+            lr: 1e-3,
+            epsilon: 0.1,
+            batch: 64,
+            target_sync: 200,
+            replay_capacity: 50_000,
+            seed: 7,
+        }
+    }
+}
+
+impl ScoreConfig {
+    /// The model path as given when it exists (relative to the working directory), else
+    /// relative to the crate root (so the shipped model is found from anywhere in a checkout).
+    pub fn resolved_model_path(&self) -> PathBuf {
+        if self.model.is_absolute() || self.model.exists() {
+            self.model.clone()
+        } else {
+            let in_repo = repo_path(&self.model);
+            if in_repo.exists() { in_repo } else { self.model.clone() }
+        }
+    }
+
+    fn validate(&self, errors: &mut Vec<(String, String)>) {
+        let mut check = |ok: bool, key: &str, message: String| {
+            if !ok {
+                errors.push((format!("score.{key}"), message));
+            }
+        };
+        let n = crate::pass::N_FEATURES;
+        check(
+            self.weights.len() == n,
+            "weights",
+            format!("needs one weight per feature ({n}), has {}", self.weights.len()),
+        );
+        check(
+            !self.hidden.is_empty() && self.hidden.iter().all(|&h| (1..=1024).contains(&h)),
+            "hidden",
+            format!("needs 1..=1024 units per layer and at least one layer, is {:?}", self.hidden),
+        );
+        check(
+            (0.0..1.0).contains(&self.gamma),
+            "gamma",
+            format!("must be in [0, 1), is {}", self.gamma),
+        );
+        check(
+            self.lr.is_finite() && self.lr > 0.0,
+            "lr",
+            format!("must be a positive number, is {}", self.lr),
+        );
+        check(
+            (0.0..=1.0).contains(&self.epsilon),
+            "epsilon",
+            format!("must be in [0, 1], is {}", self.epsilon),
+        );
+        check(self.batch >= 1, "batch", "must be at least 1".into());
+        check(self.target_sync >= 1, "target_sync", "must be at least 1".into());
+        check(
+            self.replay_capacity >= 1,
+            "replay_capacity",
+            "must be at least 1".into(),
+        );
+    }
+}
+
 /// A configuration error, naming where it comes from.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -884,6 +984,7 @@ impl Config {
             format!("must be 3..=20, is {}", t.kick_fit_samples),
         );
         errors.extend(self.sim.validate());
+        self.score.validate(&mut errors);
         errors
     }
 }

@@ -13,6 +13,7 @@ pub mod live;
 pub mod pass;
 pub mod physics;
 pub mod proto;
+pub mod score;
 pub mod sim;
 pub mod viz;
 pub mod world;

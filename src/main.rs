@@ -58,6 +58,12 @@ enum Command {
     Model(tikitaka::cli::model::ModelArgs),
     /// Pictures: `heatmap intercept` (the paper's Fig. 2/3), `heatmap feasible` (Fig. 5).
     Heatmap(tikitaka::cli::heatmap::HeatmapArgs),
+    /// Train the pass scorer (deep Q-learning in self-play).
+    #[command(subcommand)]
+    Train(tikitaka::cli::train::TrainCommand),
+    /// The paper's experiments: `eval 4v4` (passing), `eval passscore` (Fig. 6).
+    #[command(subcommand)]
+    Eval(tikitaka::cli::eval::EvalCommand),
 }
 
 #[derive(clap::Args)]
@@ -163,6 +169,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Model(a) => tikitaka::cli::model::run(&a)?,
         Command::Heatmap(a) => tikitaka::cli::heatmap::run(&a, &config)?,
+        Command::Train(c) => tikitaka::cli::train::run(c, &config)?,
+        Command::Eval(c) => tikitaka::cli::eval::run(c, &config)?,
     }
     Ok(())
 }

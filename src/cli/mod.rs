@@ -2,12 +2,14 @@
 //! parsed arguments and explicit endpoints, so `main.rs` only parses and dispatches and tests
 //! can call the handlers directly.
 
+pub mod eval;
 pub mod heatmap;
 pub mod log;
 pub mod match_;
 pub mod model;
 pub mod sweep;
 pub mod track;
+pub mod train;
 
 use std::net::{Ipv4Addr, SocketAddrV4};
 
