@@ -72,6 +72,8 @@ const MAX_SAMPLES: u32 = 65536u;
 const MAX_HOPS: u32 = 8u;
 const ALPHA_TOL: f32 = 1e-4;
 const ALPHA_MAX_ITER: u32 = 40u;
+// 1 + 2e-6 in f32 arithmetic, as Rust's BRAKE_POINT_NUDGE.
+const BRAKE_POINT_NUDGE: f32 = 1.0f + 2e-6f;
 const F32_MAX: f32 = 3.40282347e38;
 
 @group(0) @binding(0) var<storage, read> frame: FrameData;
@@ -107,7 +109,158 @@ fn time_1d(dx: f32, v0: f32, vmax: f32, amax: f32) -> f32 {
     return time_forward(d, u, vmax, amax);
 }
 
-// `time_2d` = `solve_alpha(d, v, ..).2`: same seed, Illinois steps, stopping rules.
+// `axis_window`: where one axis' time stops being monotone in its share k (x: c, y: s).
+// `ok` false = no window (Rust's None).
+struct Window {
+    ok: bool,
+    kb: f32,
+    ks: f32,
+}
+
+fn axis_window(d_in: f32, v: f32, vmax: f32, amax: f32) -> Window {
+    var d = d_in;
+    var u = v;
+    if d_in < 0.0 {
+        d = -d_in;
+        u = -v;
+    }
+    var w: Window;
+    w.ok = false;
+    w.kb = 0.0;
+    w.ks = 0.0;
+    if u <= 0.0 || d * amax <= u * vmax {
+        return w;
+    }
+    let kb = u * u / (2.0 * amax * d);
+    if kb < 1.0 {
+        w.ok = true;
+        w.kb = kb;
+        w.ks = min(u * u / (u * vmax + amax * d), 1.0);
+    }
+    return w;
+}
+
+// `axis_times` at c = cos α, s = sin α. A zero share means never: Rust's ∞ is the flag
+// `x_inf` / `y_inf` here (the time is then F32_MAX and must not be used).
+struct AxisTimes {
+    tx: f32,
+    ty: f32,
+    x_inf: bool,
+    y_inf: bool,
+}
+
+fn axis_times(d: vec2<f32>, v: vec2<f32>, vmax: f32, amax: f32, c: f32, s: f32) -> AxisTimes {
+    var r: AxisTimes;
+    r.tx = F32_MAX;
+    r.ty = F32_MAX;
+    r.x_inf = !(c > 0.0);
+    r.y_inf = !(s > 0.0);
+    if !r.x_inf {
+        r.tx = time_1d(d.x, v.x, vmax * c, amax * c);
+    }
+    if !r.y_inf {
+        r.ty = time_1d(d.y, v.y, vmax * s, amax * s);
+    }
+    return r;
+}
+
+// s (or c) from the other share: `other` in `solve_alpha`.
+fn other_share(k: f32) -> f32 {
+    return sqrt(max(1.0 - k * k, 0.0));
+}
+
+// `cross`: Illinois regula falsi for the sign change of g = Tx − Ty in (a, b), starting at c0;
+// returns the best max(Tx, Ty) seen, starting from `best_in` (only the time of Rust's `Best` is
+// needed). An infinite bracket end (Rust's ±∞) is `ga_inf` / `gb_inf`, its sign in ga / gb.
+fn cross(
+    d: vec2<f32>,
+    v: vec2<f32>,
+    vmax: f32,
+    amax: f32,
+    a_in: f32,
+    ga_in: f32,
+    ga_inf_in: bool,
+    b_in: f32,
+    gb_in: f32,
+    gb_inf_in: bool,
+    c0: f32,
+    best_in: f32,
+) -> f32 {
+    var a = a_in;
+    var ga = ga_in;
+    var ga_inf = ga_inf_in;
+    var b = b_in;
+    var gb = gb_in;
+    var gb_inf = gb_inf_in;
+    var c = c0;
+    var best = best_in;
+    var last = 0;
+    for (var it = 0u; it < ALPHA_MAX_ITER; it++) {
+        let s = sqrt(max(1.0 - c * c, 0.0));
+        let at = axis_times(d, v, vmax, amax, c, s);
+        if at.x_inf || at.y_inf {
+            // max(Tx, Ty) = ∞ is never offered; g is not finite: stop.
+            return best;
+        }
+        let tx = at.tx;
+        let ty = at.ty;
+        let t = max(tx, ty);
+        if t < best {
+            best = t;
+        }
+        let g = tx - ty;
+        // `!g.is_finite()`: written as a comparison (false for ∞ and NaN).
+        if abs(g) <= ALPHA_TOL || !(abs(g) <= F32_MAX) {
+            return best;
+        }
+        if (g > 0.0) == (ga > 0.0) {
+            a = c;
+            ga = g;
+            ga_inf = false;
+            if last == 1 && !gb_inf {
+                gb *= 0.5;
+            }
+            last = 1;
+        } else {
+            b = c;
+            gb = g;
+            gb_inf = false;
+            if last == -1 && !ga_inf {
+                ga *= 0.5;
+            }
+            last = -1;
+        }
+        if abs(b - a) < 1e-7 {
+            return best;
+        }
+        var next: f32;
+        if !ga_inf && !gb_inf {
+            next = a + ga * (b - a) / (ga - gb);
+        } else {
+            let kx = tx * c;
+            let ky = ty * s;
+            let den = sqrt(kx * kx + ky * ky);
+            // Rust divides by 0 into NaN, which the bracket test below rejects: same here.
+            next = a;
+            if den > 0.0 {
+                next = kx / den;
+            }
+        }
+        var lo = a;
+        var hi = b;
+        if !(a < b) {
+            lo = b;
+            hi = a;
+        }
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        c = next;
+    }
+    return best;
+}
+
+// `time_2d` = `solve_alpha(d, v, ..).2`: the same breakpoints, intervals, pruning and crossings.
 fn time_2d(d: vec2<f32>, v: vec2<f32>, vmax: f32, amax: f32) -> f32 {
     let x_idle = d.x == 0.0 && v.x == 0.0;
     let y_idle = d.y == 0.0 && v.y == 0.0;
@@ -120,71 +273,110 @@ fn time_2d(d: vec2<f32>, v: vec2<f32>, vmax: f32, amax: f32) -> f32 {
     if y_idle {
         return time_1d(d.x, v.x, vmax, amax);
     }
-    let k = 0.5 / amax;
-    let ex = d.x - v.x * abs(v.x) * k;
-    let ey = d.y - v.y * abs(v.y) * k;
-    let en = sqrt(ex * ex + ey * ey);
-    var c = 0.5;
-    if en > 0.0 {
-        c = abs(ex) / en;
-    }
-    c = clamp(c, 1e-3, 1.0 - 1e-6);
-    var lo = 0.0;
-    var hi = 1.0;
-    var g_lo = 0.0;
-    var g_hi = 0.0;
-    var known_lo = false;
-    var known_hi = false;
-    var last_side = 0;
-    var best_t = F32_MAX;
-    for (var it = 0u; it < ALPHA_MAX_ITER; it++) {
-        let s = sqrt(max(1.0 - c * c, 0.0));
-        let tx = time_1d(d.x, v.x, vmax * c, amax * c);
-        let ty = time_1d(d.y, v.y, vmax * s, amax * s);
-        let t = max(tx, ty);
-        if t < best_t {
-            best_t = t;
-        }
-        let g = tx - ty;
-        if abs(g) <= ALPHA_TOL {
-            break;
-        }
-        if g > 0.0 {
-            lo = c;
-            g_lo = g;
-            known_lo = true;
-            if last_side > 0 {
-                g_hi *= 0.5;
+    // Breakpoints as exact (c, s) pairs: x's window in c, y's in s. A breakpoint that rounds
+    // onto an end is that end (not added).
+    var pc = array<f32, 6>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    var ps = array<f32, 6>(1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
+    var n = 1u;
+    let wx = axis_window(d.x, v.x, vmax, amax);
+    if wx.ok {
+        let kb = min(wx.kb * BRAKE_POINT_NUDGE, wx.ks);
+        var bc = array<f32, 2>(kb, wx.ks);
+        for (var j = 0u; j < 2u; j++) {
+            let c = bc[j];
+            let s = other_share(c);
+            if c > 0.0 && s > 0.0 && c < 1.0 {
+                pc[n] = c;
+                ps[n] = s;
+                n += 1u;
             }
-            last_side = 1;
-        } else {
-            hi = c;
-            g_hi = g;
-            known_hi = true;
-            if last_side < 0 {
-                g_lo *= 0.5;
-            }
-            last_side = -1;
         }
-        if hi - lo < 1e-7 {
-            break;
-        }
-        var next: f32;
-        if known_lo && known_hi {
-            next = lo + g_lo * (hi - lo) / (g_lo - g_hi);
-        } else {
-            let kx = tx * c;
-            let ky = ty * s;
-            next = kx / sqrt(kx * kx + ky * ky);
-        }
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        c = next;
     }
-    return best_t;
+    let wy = axis_window(d.y, v.y, vmax, amax);
+    if wy.ok {
+        let kb = min(wy.kb * BRAKE_POINT_NUDGE, wy.ks);
+        var bs = array<f32, 2>(kb, wy.ks);
+        for (var j = 0u; j < 2u; j++) {
+            let s = bs[j];
+            let c = other_share(s);
+            if c > 0.0 && s > 0.0 && c < 1.0 {
+                pc[n] = c;
+                ps[n] = s;
+                n += 1u;
+            }
+        }
+    }
+    var best = F32_MAX;
+    if n == 1u {
+        let k = 0.5 / amax;
+        let ex = d.x - v.x * abs(v.x) * k;
+        let ey = d.y - v.y * abs(v.y) * k;
+        let en = sqrt(ex * ex + ey * ey);
+        var seed = 0.5;
+        if en > 0.0 {
+            seed = abs(ex) / en;
+        }
+        seed = clamp(seed, 1e-3f, 1.0f - 1e-6f);
+        // Brackets (0, +∞) and (1, −∞).
+        return cross(d, v, vmax, amax, 0.0, 1.0, true, 1.0, -1.0, true, seed, best);
+    }
+    pc[n] = 1.0;
+    ps[n] = 0.0;
+    n += 1u;
+    // Sort by c (insertion sort; Rust sorts unstably: only exact ties in c could order
+    // differently). pts[0] = (0, 1) and pts[n − 1] = (1, 0) stay in place (0 < c < 1 between).
+    for (var i = 2u; i < n - 1u; i++) {
+        let kc = pc[i];
+        let ks = ps[i];
+        var j = i;
+        while j > 1u && pc[j - 1u] > kc {
+            pc[j] = pc[j - 1u];
+            ps[j] = ps[j - 1u];
+            j -= 1u;
+        }
+        pc[j] = kc;
+        ps[j] = ks;
+    }
+    // Axis times at every breakpoint; at the ends an axis with no share never arrives (∞ in
+    // Rust: F32_MAX here, only ever passed through min) and the other has the full limits.
+    var tx = array<f32, 6>(F32_MAX, F32_MAX, F32_MAX, F32_MAX, F32_MAX, F32_MAX);
+    var ty = array<f32, 6>(F32_MAX, F32_MAX, F32_MAX, F32_MAX, F32_MAX, F32_MAX);
+    ty[0] = time_1d(d.y, v.y, vmax, amax);
+    tx[n - 1u] = time_1d(d.x, v.x, vmax, amax);
+    for (var i = 1u; i < n - 1u; i++) {
+        let at = axis_times(d, v, vmax, amax, pc[i], ps[i]);
+        tx[i] = at.tx;
+        ty[i] = at.ty;
+        let t = max(at.tx, at.ty);
+        if t < best {
+            best = t;
+        }
+    }
+    for (var i = 0u; i < n - 1u; i++) {
+        let a = pc[i];
+        let b = pc[i + 1u];
+        // g at the ends: +∞ at c = 0 (Tx = ∞), −∞ at c = 1 (Ty = ∞); finite in between.
+        let ga_inf = i == 0u;
+        let gb_inf = i + 1u == n - 1u;
+        var ga = 1.0;
+        if !ga_inf {
+            ga = tx[i] - ty[i];
+        }
+        var gb = -1.0;
+        if !gb_inf {
+            gb = tx[i + 1u] - ty[i + 1u];
+        }
+        // Both axes are monotone on the interval: this bounds max(Tx, Ty) on it from below.
+        let lowest = max(min(tx[i], tx[i + 1u]), min(ty[i], ty[i + 1u]));
+        if (ga > 0.0) != (gb > 0.0) && b > a && lowest < best - ALPHA_TOL {
+            best = cross(d, v, vmax, amax, a, ga, ga_inf, b, gb, gb_inf, 0.5 * (a + b), best);
+        }
+    }
+    return best;
 }
 
+// `time_2d_lower_bound`: 1D times along and across the line to the target with the full
+// acceleration and the speed bound v_bound of the α model, shrunk by 1e-5.
 fn time_2d_lower_bound(p0: vec2<f32>, v0: vec2<f32>, p1: vec2<f32>, vmax: f32, amax: f32) -> f32 {
     let d = p1 - p0;
     let dist = sqrt(d.x * d.x + d.y * d.y);
@@ -195,8 +387,13 @@ fn time_2d_lower_bound(p0: vec2<f32>, v0: vec2<f32>, p1: vec2<f32>, vmax: f32, a
         v_along = v0.x * u.x + v0.y * u.y;
         v_across = u.x * v0.y - u.y * v0.x;
     }
-    let along = time_1d(dist, v_along, vmax, amax);
-    let across = time_1d(0.0, v_across, vmax, amax);
+    let v_big = max(v0.x * v0.x, v0.y * v0.y);
+    var v_bound = vmax;
+    if v_big > 0.0 {
+        v_bound = sqrt(max(vmax * vmax + v_big, v0.x * v0.x + v0.y * v0.y));
+    }
+    let along = time_1d(dist, v_along, v_bound, amax);
+    let across = time_1d(0.0, v_across, v_bound, amax);
     return max(along, across) * (1.0 - 1e-5);
 }
 
