@@ -340,10 +340,11 @@ impl GameController {
             AfterStop::FreeKick(_, p) => Some(p),
             _ => None,
         };
-        for t in &mut self.teams {
-            t.stop_fouled.iter_mut().for_each(|f| *f = false);
-        }
         if self.command != Command::Stop {
+            // A new stoppage: each robot may be counted once again.
+            for t in &mut self.teams {
+                t.stop_fouled.iter_mut().for_each(|f| *f = false);
+            }
             self.set_command(Command::Stop);
         }
     }
