@@ -32,6 +32,8 @@ enum Command {
     Capture(tikitaka::cli::log::CaptureCommand),
     /// Play a whole match in the embedded simulator and print the result.
     Match(tikitaka::cli::match_::MatchArgs),
+    /// Run the embedded simulator as a grSim-compatible network server.
+    Sim(tikitaka::cli::sim::SimArgs),
 }
 
 fn main() -> ExitCode {
@@ -59,6 +61,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
         Command::Match(a) => tikitaka::cli::match_::run(&a, &config)?,
+        Command::Sim(a) => tikitaka::cli::sim::run(&a, &config)?,
     }
     Ok(())
 }

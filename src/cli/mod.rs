@@ -4,6 +4,7 @@
 
 pub mod log;
 pub mod match_;
+pub mod sim;
 
 use std::net::{Ipv4Addr, SocketAddrV4};
 

@@ -5,6 +5,7 @@ pub mod ball;
 pub mod baseline;
 pub mod match_runner;
 pub mod referee;
+pub mod server;
 pub mod shapes;
 pub mod team;
 pub mod vision;
