@@ -34,6 +34,8 @@ enum Command {
     },
     /// Play a whole match in the embedded simulator and print the result.
     Match(tikitaka::cli::match_::MatchArgs),
+    /// Run the embedded simulator as a grSim-compatible network server.
+    Sim(tikitaka::cli::sim::SimArgs),
     /// Print the effective configuration (defaults with --config files layered over them).
     Config,
     /// Inspect, record, replay and dump SSL log files.
@@ -141,6 +143,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             })?
         }
         Command::Match(a) => tikitaka::cli::match_::run(&a, &config)?,
+        Command::Sim(a) => tikitaka::cli::sim::run(&a, &config)?,
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,

@@ -7,6 +7,7 @@ pub mod heatmap;
 pub mod log;
 pub mod match_;
 pub mod model;
+pub mod sim;
 pub mod sweep;
 pub mod track;
 pub mod train;
