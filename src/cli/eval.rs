@@ -15,6 +15,55 @@ pub enum EvalCommand {
     FourVsFour(FourArgs),
     /// The paper's Fig. 6: the score of each best interception point over the field.
     Passscore(PassscoreArgs),
+    /// Whole matches in the embedded simulator: the team with the MLP scorer against the same
+    /// team with the linear scorer; win rate of the MLP side (draws count half).
+    Match(MatchSeriesArgs),
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct MatchSeriesArgs {
+    #[arg(long, default_value_t = 20)]
+    pub matches: usize,
+    /// Playing time of each match (simulated seconds, two halves).
+    #[arg(long, default_value_t = 300.0)]
+    pub seconds: f64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn match_series(a: MatchSeriesArgs, config: &Config) -> anyhow::Result<()> {
+    let c = config.score.clone();
+    let mlp = move || -> anyhow::Result<Box<dyn crate::score::Scorer>> {
+        Ok(Box::new(MlpScorer::load(
+            &c.resolved_model_path(),
+            &c.hidden,
+        )?))
+    };
+    let c2 = config.score.clone();
+    let linear = move || -> anyhow::Result<Box<dyn crate::score::Scorer>> {
+        Ok(Box::new(LinearScorer::from_config(&c2)?))
+    };
+    let r = crate::score::team::series(config, &mlp, &linear, a.matches, a.seconds, a.seed)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        println!(
+            "{} vs {}: {} matches of {} s: {} won, {} drawn, {} lost, win rate {:.2}, goals {}:{}",
+            r.first,
+            r.second,
+            r.matches,
+            r.seconds_per_match,
+            r.wins,
+            r.draws,
+            r.losses,
+            r.win_rate,
+            r.goals_for,
+            r.goals_against
+        );
+    }
+    Ok(())
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -56,6 +105,7 @@ pub fn run(cmd: EvalCommand, config: &Config) -> anyhow::Result<()> {
     match cmd {
         EvalCommand::FourVsFour(a) => four(a, config),
         EvalCommand::Passscore(a) => passscore(a, config),
+        EvalCommand::Match(a) => match_series(a, config),
     }
 }
 

@@ -16,6 +16,7 @@ pub mod mlp;
 pub mod replay;
 pub mod reward;
 pub mod selfplay;
+pub mod team;
 
 use crate::config::{Config, ScorerKind};
 

@@ -1,0 +1,146 @@
+//! The scorers inside the real team: an adapter to the pass planner's `CacopScorer` hook, a
+//! simulator team that plays `ai::Team` with a chosen scorer, and the head-to-head series
+//! (`tikitaka eval match`): the same team with the MLP against itself with the linear scorer.
+
+use super::{FeatureVec, Scorer};
+use crate::ai::sweep_planner::{CacopScorer, SweepPassPlanner};
+use crate::ai::{Context, Team};
+use crate::command::Commands;
+use crate::config::{Config, TeamColor};
+use crate::io::FileSink;
+use crate::pass::Cacop;
+use crate::proto::Referee;
+use crate::sim::match_runner::{MatchReport, MatchRunner};
+use crate::sim::team::TeamAi;
+use crate::world::World;
+use crate::world::game::GameTracker;
+use rayon::prelude::*;
+
+/// A [`Scorer`] as the pass planner's CACOP scorer.
+pub struct ScorerAdapter(pub Box<dyn Scorer>);
+
+impl CacopScorer for ScorerAdapter {
+    fn score(&mut self, cacops: &[Cacop]) -> Vec<f32> {
+        let f: Vec<FeatureVec> = cacops.iter().map(|c| c.features.to_array()).collect();
+        self.0.score_batch(&f)
+    }
+}
+
+/// `ai::Team` whose pass planner ranks the feasible set with `scorer`, as a simulator team.
+pub struct ScoredTeam {
+    team: Team,
+    game: GameTracker,
+    name: String,
+}
+
+impl ScoredTeam {
+    pub fn new(color: TeamColor, config: &Config, scorer: Box<dyn Scorer>) -> Self {
+        let mut config = config.clone();
+        config.team.color = color;
+        let name = format!("ai+{}", scorer.name());
+        let planner = SweepPassPlanner::new(&config, Some(Box::new(ScorerAdapter(scorer))));
+        Self {
+            team: Team::with_planner(&config, Box::new(planner)),
+            game: GameTracker::new(&config),
+            name,
+        }
+    }
+}
+
+impl TeamAi for ScoredTeam {
+    fn tick(&mut self, world: &World, referee: &Referee) -> Commands {
+        self.game.push_referee(referee);
+        self.game.push_ball(world.ball.map(|b| b.pos));
+        let ctx = Context::from_game(self.game.game());
+        self.team.tick(world, &ctx)
+    }
+
+    fn can_place_ball(&self) -> bool {
+        true
+    }
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+}
+
+/// Result of a head-to-head series, from the first scorer's side.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct SeriesReport {
+    pub first: String,
+    pub second: String,
+    pub matches: usize,
+    pub wins: usize,
+    pub draws: usize,
+    pub losses: usize,
+    /// (wins + draws / 2) / matches.
+    pub win_rate: f64,
+    pub goals_for: u32,
+    pub goals_against: u32,
+    pub seconds_per_match: f64,
+}
+
+/// Plays `matches` matches of `first` against `second` (colours alternate, match i seeded
+/// `seed + i`), in parallel over the cores.
+pub fn series(
+    config: &Config,
+    first: &(dyn Fn() -> anyhow::Result<Box<dyn Scorer>> + Sync),
+    second: &(dyn Fn() -> anyhow::Result<Box<dyn Scorer>> + Sync),
+    matches: usize,
+    seconds: f64,
+    seed: u64,
+) -> anyhow::Result<SeriesReport> {
+    anyhow::ensure!(
+        seconds.is_finite() && seconds > 0.0,
+        "--seconds must be positive, is {seconds}"
+    );
+    let mut config = config.clone();
+    config.sim.referee.half_seconds = (seconds / 2.0) as f32;
+    let r = &config.sim.referee;
+    let limit =
+        seconds + (r.half_time_seconds + 4.0 * (r.stop_seconds + r.prepare_seconds)) as f64 + 60.0;
+    let results: Vec<anyhow::Result<(u32, u32)>> = (0..matches)
+        .into_par_iter()
+        .map(|i| {
+            let first_blue = i % 2 == 0;
+            let (a, b) = (first()?, second()?);
+            let (blue, yellow): (Box<dyn Scorer>, Box<dyn Scorer>) =
+                if first_blue { (a, b) } else { (b, a) };
+            let blue = Box::new(ScoredTeam::new(TeamColor::Blue, &config, blue));
+            let yellow = Box::new(ScoredTeam::new(TeamColor::Yellow, &config, yellow));
+            let mut runner: MatchRunner<FileSink> =
+                MatchRunner::new(&config, seed + i as u64, blue, yellow);
+            let rep: MatchReport = runner.run(limit, false)?;
+            let (gb, gy) = (rep.blue.goals, rep.yellow.goals);
+            Ok(if first_blue { (gb, gy) } else { (gy, gb) })
+        })
+        .collect();
+    let mut rep = SeriesReport {
+        first: first()?.name().to_string(),
+        second: second()?.name().to_string(),
+        matches,
+        wins: 0,
+        draws: 0,
+        losses: 0,
+        win_rate: 0.0,
+        goals_for: 0,
+        goals_against: 0,
+        seconds_per_match: seconds,
+    };
+    for r in results {
+        let (f, a) = r?;
+        rep.goals_for += f;
+        rep.goals_against += a;
+        match f.cmp(&a) {
+            std::cmp::Ordering::Greater => rep.wins += 1,
+            std::cmp::Ordering::Equal => rep.draws += 1,
+            std::cmp::Ordering::Less => rep.losses += 1,
+        }
+    }
+    rep.win_rate = if matches == 0 {
+        0.0
+    } else {
+        (rep.wins as f64 + 0.5 * rep.draws as f64) / matches as f64
+    };
+    Ok(rep)
+}
