@@ -40,7 +40,9 @@ impl Script {
                 events.extend(self.world.take_events());
             }
             for a in self.gc.update(&self.world, &events) {
-                let RefAction::PlaceBall(p) = a;
+                let RefAction::PlaceBall(p) = a else {
+                    continue;
+                };
                 self.world.teleport_ball(p, Vec2::zeros());
             }
         }
