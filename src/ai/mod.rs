@@ -552,7 +552,8 @@ impl Team {
         );
         // The first contact in a set piece counts as the kick even when it is only a push:
         // from then on this robot may not touch the ball before another robot has.
-        if set_piece && (leader.pos - ball.pos).norm() < skill.touch_distance() + 0.05 {
+        let moved = self.set_piece_ball.is_some_and(|b| (b - ball.pos).norm() > 0.02);
+        if set_piece && moved && (leader.pos - ball.pos).norm() < skill.touch_distance() + 0.05 {
             self.no_touch = Some(leader.id);
         }
         let decision = if matches!(ctx.situation, Situation::Penalty { .. }) {
