@@ -158,6 +158,27 @@ impl Team {
             return Commands::stop_all(world.ours.iter().map(|r| r.id));
         }
         if self.last_situation != Some(ctx.situation) {
+            // Our set piece just became play: the robot at the spot touched the ball last.
+            let ours_set_piece = matches!(
+                self.last_situation,
+                Some(
+                    Situation::Kickoff { ours: true }
+                        | Situation::FreeKick { ours: true }
+                        | Situation::Penalty { ours: true }
+                )
+            );
+            if ours_set_piece
+                && ctx.situation == Situation::Running
+                && self.no_touch.is_none()
+                && let Some(spot) = self.set_piece_ball
+                && let Some(kicker) = world
+                    .ours
+                    .iter()
+                    .filter(|r| (r.pos - spot).norm() < 0.35)
+                    .min_by(|a, b| (a.pos - spot).norm().total_cmp(&(b.pos - spot).norm()))
+            {
+                self.no_touch = Some(kicker.id);
+            }
             if matches!(ctx.situation, Situation::Stop | Situation::Halt) {
                 self.pass = None;
             }
@@ -552,8 +573,14 @@ impl Team {
         );
         // The first contact in a set piece counts as the kick even when it is only a push:
         // from then on this robot may not touch the ball before another robot has.
-        let moved = self.set_piece_ball.is_some_and(|b| (b - ball.pos).norm() > 0.02);
-        if set_piece && moved && (leader.pos - ball.pos).norm() < skill.touch_distance() + 0.05 {
+        // The ball left its set-piece spot: whoever of ours stood at the spot took the kick
+        // (even a push counts) and may not touch it again before another robot has.
+        if set_piece
+            && self.no_touch.is_none()
+            && let Some(spot) = self.set_piece_ball
+            && (spot - ball.pos).norm() > 0.02
+            && (leader.pos - spot).norm() < skill.touch_distance() + 0.1
+        {
             self.no_touch = Some(leader.id);
         }
         let decision = if matches!(ctx.situation, Situation::Penalty { .. }) {
