@@ -1,11 +1,14 @@
 // The pass sweep on the GPU (src/pass/gpu.rs drives it).
 //
-// `intercept_main`: one invocation per (action, robot). It builds the kicked ball exactly as
-// `physics::ball` does (StraightBall::kicked / ChipBall::kicked), walks the samples
-// P_k = P(k·dt) with the stop rules of `physics::intercept::sample_with` (stop before the first
-// sample outside the field, stop after the sample where the ball is at rest), and applies
-// `physics::intercept`: the first reachable k with lower bound ≤ k·dt and T_k ≤ k·dt, else the
-// rest point at max(ceil(T/dt), n − 1) (+1 when k·dt < T).
+// Three kernels per frame:
+// `sample_main`: one invocation per action builds the kicked ball exactly as `physics::ball` does
+// (StraightBall::kicked / ChipBall::kicked) and writes the samples P_k = P(k·dt) with the stop
+// rules of `pass::frame::Frame::sample` (stop before the first sample outside the field, stop
+// after the sample where the ball is at rest; chip: reachable at or below robot height).
+// `intercept_main`: one invocation per (action, robot) applies `physics::intercept` to them: the
+// first reachable k with lower bound ≤ k·dt and T_k ≤ k·dt, else the rest point at
+// max(ceil(T/dt), n − 1) (+1 when k·dt < T). Two exact shortcuts skip work that cannot change
+// the answer (see there).
 // `reduce_main`: one invocation per action: the first interceptor of each team, earliest k, ties
 // to the lower id (`pass::frame::earlier`, folded in robot order).
 //
@@ -37,7 +40,8 @@ struct Params {
     // Invocations per row of the 2D dispatch grid, per kernel.
     stride_intercept: u32,
     stride_reduce: u32,
-    _pad0: u32,
+    // Samples per action in `samples` (the longest path of the grid, plus margin).
+    sample_cap: u32,
     _pad1: u32,
     _pad2: u32,
 }
@@ -78,6 +82,13 @@ const F32_MAX: f32 = 3.40282347e38;
 @group(0) @binding(1) var<storage, read> actions: array<Action>;
 @group(0) @binding(2) var<storage, read_write> per_robot: array<vec4<u32>>;
 @group(0) @binding(3) var<storage, read_write> per_action: array<vec4<u32>>;
+// Per action and team: !k of the best step found so far (0, i.e. !u32::MAX, when none; zeroed
+// before each frame). Lets an invocation stop once it can no longer win (see intercept_main).
+@group(0) @binding(4) var<storage, read_write> team_best: array<atomic<u32>>;
+// Per action, `sample_cap` samples: (x, y, reachable ? 1 : 0, 0).
+@group(0) @binding(5) var<storage, read_write> samples: array<vec4<f32>>;
+// Per action: (n samples, 1 if the last one is at rest and reachable, 1 if the cap cut it, 0).
+@group(0) @binding(6) var<storage, read_write> paths: array<vec4<u32>>;
 
 // ---------------------------------------------------------------- bang-bang (physics::bangbang)
 
@@ -185,6 +196,101 @@ fn time_2d(d: vec2<f32>, v: vec2<f32>, vmax: f32, amax: f32) -> f32 {
     return best_t;
 }
 
+// Slack taken off every lower bound before it may reject (as `pass::fast`).
+fn shrink(t: f32) -> f32 {
+    return t * (1.0 - 1e-4) - 1e-4;
+}
+
+// Whether time_2d(d, v) <= tk, decided as early as possible inside a step-for-step copy of the
+// α search above (`pass::fast::alpha_decides`): the best max(Tx, Ty) so far <= tk proves yes
+// (the very numbers time_2d would return from), min(Tx(c2), Ty(c1)) over the bracket shrunk by
+// the slack > tk proves no (Tx falls and Ty rises with c). Idle axes: time_2d itself.
+fn reaches_by(d: vec2<f32>, v: vec2<f32>, vmax: f32, amax: f32, tk: f32) -> bool {
+    let x_idle = d.x == 0.0 && v.x == 0.0;
+    let y_idle = d.y == 0.0 && v.y == 0.0;
+    if x_idle || y_idle {
+        return time_2d(d, v, vmax, amax) <= tk;
+    }
+    let k = 0.5 / amax;
+    let ex = d.x - v.x * abs(v.x) * k;
+    let ey = d.y - v.y * abs(v.y) * k;
+    let en = sqrt(ex * ex + ey * ey);
+    var c = 0.5;
+    if en > 0.0 {
+        c = abs(ex) / en;
+    }
+    c = clamp(c, 1e-3, 1.0 - 1e-6);
+    var lo = 0.0;
+    var hi = 1.0;
+    var g_lo = 0.0;
+    var g_hi = 0.0;
+    var known_lo = false;
+    var known_hi = false;
+    var last_side = 0;
+    var best_t = F32_MAX;
+    var ty_lo = 0.0;
+    var tx_hi = 0.0;
+    var lower = 0.0;
+    for (var it = 0u; it < ALPHA_MAX_ITER; it++) {
+        let s = sqrt(max(1.0 - c * c, 0.0));
+        let tx = time_1d(d.x, v.x, vmax * c, amax * c);
+        let ty = time_1d(d.y, v.y, vmax * s, amax * s);
+        let t = max(tx, ty);
+        if t < best_t {
+            best_t = t;
+        }
+        if best_t <= tk {
+            return true;
+        }
+        lower = max(lower, min(tx, ty));
+        let g = tx - ty;
+        if abs(g) <= ALPHA_TOL {
+            break;
+        }
+        if g > 0.0 {
+            lo = c;
+            g_lo = g;
+            known_lo = true;
+            ty_lo = ty;
+            if last_side > 0 {
+                g_hi *= 0.5;
+            }
+            last_side = 1;
+        } else {
+            hi = c;
+            g_hi = g;
+            known_hi = true;
+            tx_hi = tx;
+            if last_side < 0 {
+                g_lo *= 0.5;
+            }
+            last_side = -1;
+        }
+        if lo > 0.0 && hi < 1.0 {
+            lower = max(lower, min(tx_hi, ty_lo));
+        }
+        if shrink(lower) > tk {
+            return false;
+        }
+        if hi - lo < 1e-7 {
+            break;
+        }
+        var next: f32;
+        if known_lo && known_hi {
+            next = lo + g_lo * (hi - lo) / (g_lo - g_hi);
+        } else {
+            let kx = tx * c;
+            let ky = ty * s;
+            next = kx / sqrt(kx * kx + ky * ky);
+        }
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        c = next;
+    }
+    return best_t <= tk;
+}
+
 fn time_2d_lower_bound(p0: vec2<f32>, v0: vec2<f32>, p1: vec2<f32>, vmax: f32, amax: f32) -> f32 {
     let d = p1 - p0;
     let dist = sqrt(d.x * d.x + d.y * d.y);
@@ -248,95 +354,88 @@ fn straight_stop_time(b: Straight) -> f32 {
     return b.t_slide + b.t_roll;
 }
 
-// The kicked ball of either mode (flat: only `roll` is used, with roll_t = 0 and no hops).
-struct Ball {
-    chip: bool,
-    dir: vec2<f32>,
-    n_hops: u32,
-    hop_t: array<f32, 8>,
-    hop_p: array<vec2<f32>, 8>,
-    hop_vxy: array<f32, 8>,
-    hop_vz: array<f32, 8>,
-    roll_t: f32,
-    roll: Straight,
-    stop_time: f32,
-}
+// The kicked ball of either mode, as module-scope private variables (one set per invocation):
+// scalars apart from the hop tables, so that only the hop tables live in indexed memory (a
+// software rasterizer such as lavapipe spills whole indexed aggregates to scratch memory).
+var<private> b_chip: bool;
+var<private> b_dir: vec2<f32>;
+var<private> b_n_hops: u32;
+var<private> b_roll_t: f32;
+var<private> b_roll: Straight;
+var<private> b_stop_time: f32;
+var<private> hop_t: array<f32, 8>;
+var<private> hop_p: array<vec2<f32>, 8>;
+var<private> hop_vxy: array<f32, 8>;
+var<private> hop_vz: array<f32, 8>;
 
-fn ball_of(a: Action) -> Ball {
+fn ball_of(a: Action) {
     let p = frame.p;
-    var b: Ball;
-    b.dir = a.dir;
-    b.n_hops = 0u;
-    b.roll_t = 0.0;
+    b_dir = a.dir;
+    b_n_hops = 0u;
+    b_roll_t = 0.0;
     if a.mode == 0u {
         // StraightBall::kicked(origin, dir * speed).
-        b.chip = false;
+        b_chip = false;
         let v0 = vec2<f32>(a.dir.x * a.speed, a.dir.y * a.speed);
         let speed = sqrt(v0.x * v0.x + v0.y * v0.y);
-        b.roll = straight_new(p.origin, v0, p.k_switch * speed);
-        b.stop_time = straight_stop_time(b.roll);
-        return b;
+        b_roll = straight_new(p.origin, v0, p.k_switch * speed);
+        b_stop_time = straight_stop_time(b_roll);
+        return;
     }
     // ChipBall::kicked(origin, dir, speed).
-    b.chip = true;
+    b_chip = true;
     let g = p.gravity;
     var vxy = a.speed * p.chip_cos;
     var vz = a.speed * p.chip_sin;
     var t = 0.0;
     var pos = p.origin;
-    for (var i = 0u; i < MAX_HOPS; i++) {
-        b.hop_p[i] = p.origin;
-        b.hop_t[i] = 0.0;
-        b.hop_vxy[i] = 0.0;
-        b.hop_vz[i] = 0.0;
-    }
-    while b.n_hops < MAX_HOPS && vz * vz / (2.0 * g) >= p.min_hop_height {
-        let i = b.n_hops;
+    var n = 0u;
+    while n < MAX_HOPS && vz * vz / (2.0 * g) >= p.min_hop_height {
         let flight = 2.0 * vz / g;
-        b.hop_t[i] = t;
-        b.hop_p[i] = pos;
-        b.hop_vxy[i] = vxy;
-        b.hop_vz[i] = vz;
+        hop_t[n] = t;
+        hop_p[n] = pos;
+        hop_vxy[n] = vxy;
+        hop_vz[n] = vz;
         t += flight;
         let step = vxy * flight;
         pos = vec2<f32>(pos.x + a.dir.x * step, pos.y + a.dir.y * step);
         vz *= p.damping_z;
-        if i == 0u {
+        if n == 0u {
             vxy *= p.damping_xy_first_hop;
         } else {
             vxy *= p.damping_xy_other_hops;
         }
-        b.n_hops += 1u;
+        n += 1u;
     }
-    b.roll_t = t;
-    b.roll = straight_new(pos, vec2<f32>(a.dir.x * vxy, a.dir.y * vxy), vxy);
-    b.stop_time = b.roll_t + straight_stop_time(b.roll);
-    return b;
+    b_n_hops = n;
+    b_roll_t = t;
+    b_roll = straight_new(pos, vec2<f32>(a.dir.x * vxy, a.dir.y * vxy), vxy);
+    b_stop_time = b_roll_t + straight_stop_time(b_roll);
 }
 
 // Ground position (xy) and height (z) at time t (`ChipBall::pos3`; flat: height 0).
-fn ball_pos3(b: Ball, t_in: f32) -> vec3<f32> {
-    if !b.chip {
-        return vec3<f32>(straight_pos(b.roll, t_in), 0.0);
+fn ball_pos3(t_in: f32) -> vec3<f32> {
+    if !b_chip {
+        return vec3<f32>(straight_pos(b_roll, t_in), 0.0);
     }
     let t = max(t_in, 0.0);
-    if t < b.roll_t {
-        var i = b.n_hops;
+    if t < b_roll_t {
+        var i = b_n_hops;
         loop {
             if i == 0u {
                 break;
             }
             i -= 1u;
-            if t >= b.hop_t[i] {
-                let tau = t - b.hop_t[i];
-                let z = tau * (b.hop_vz[i] - 0.5 * frame.p.gravity * tau);
-                let step = b.hop_vxy[i] * tau;
-                let hp = b.hop_p[i];
-                return vec3<f32>(hp.x + b.dir.x * step, hp.y + b.dir.y * step, max(z, 0.0));
+            if t >= hop_t[i] {
+                let tau = t - hop_t[i];
+                let z = tau * (hop_vz[i] - 0.5 * frame.p.gravity * tau);
+                let step = hop_vxy[i] * tau;
+                let hp = hop_p[i];
+                return vec3<f32>(hp.x + b_dir.x * step, hp.y + b_dir.y * step, max(z, 0.0));
             }
         }
     }
-    return vec3<f32>(straight_pos(b.roll, t - b.roll_t), 0.0);
+    return vec3<f32>(straight_pos(b_roll, t - b_roll_t), 0.0);
 }
 
 fn in_bounds(q: vec2<f32>) -> bool {
@@ -345,6 +444,65 @@ fn in_bounds(q: vec2<f32>) -> bool {
 
 // ---------------------------------------------------------------- kernels
 
+// P_0..P_{n-1} of one action (`Frame::sample`: stop before the first sample outside the field,
+// stop after the sample where the ball is at rest; a chip sample is reachable at or below the
+// robot height).
+@compute @workgroup_size(64)
+fn sample_main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let p = frame.p;
+    let ai = gid.x + gid.y * p.stride_reduce;
+    if ai >= p.n_actions {
+        return;
+    }
+    ball_of(actions[ai]);
+    let dt = p.dt;
+    var n_max = 1u;
+    if dt > 0.0 {
+        n_max = MAX_SAMPLES;
+    }
+    let t_step = max(dt, 0.0);
+    let base = ai * p.sample_cap;
+    var n = 0u;
+    var rest = 0u;
+    var cut = 1u;
+    for (var i = 0u; i < n_max; i++) {
+        let t = f32(i) * t_step;
+        let q = ball_pos3(t);
+        if !in_bounds(q.xy) {
+            cut = 0u;
+            break;
+        }
+        if i >= p.sample_cap {
+            // The CPU sized the buffer too small: report it, the caller falls back.
+            break;
+        }
+        let reachable = q.z <= p.robot_height;
+        samples[base + i] = vec4<f32>(q.x, q.y, select(0.0, 1.0, reachable), 0.0);
+        n = i + 1u;
+        if t >= b_stop_time {
+            rest = select(0u, 1u, reachable);
+            cut = 0u;
+            break;
+        }
+    }
+    if n == n_max {
+        cut = 0u;
+    }
+    paths[ai] = vec4<u32>(n, rest, cut, 0u);
+}
+
+// The best step of the team so far for `slot` (u32::MAX: none yet).
+fn best_of(slot: u32) -> u32 {
+    return ~atomicLoad(&team_best[slot]);
+}
+
+// One robot's first interception of one action (physics::intercept on the samples), with two
+// exact shortcuts:
+// * Steps below k_min are not tested: every sample lies on the kick line, so the robot needs at
+//   least the 1D time across the line (speed cap sqrt(|v0|² + vmax²), shrunk by the slack).
+// * Once the step passes the best step its team has found for this action it stops: its own
+//   step would be later, so it cannot be the first interceptor (ties in k are played out, the
+//   reduction gives them to the lower id). Written as `Pruned` (2).
 @compute @workgroup_size(64)
 fn intercept_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let p = frame.p;
@@ -354,47 +512,50 @@ fn intercept_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let ai = idx / p.n_robots;
     let r = frame.robots[idx % p.n_robots];
-    let b = ball_of(actions[ai]);
+    let u = actions[ai].dir;
+    let path = paths[ai];
+    let n = path.x;
+    let slot = 2u * ai + min(r.team, 1u);
     let dt = p.dt;
-    var n_max = 1u;
-    if dt > 0.0 {
-        n_max = MAX_SAMPLES;
+
+    let w = r.pos - p.origin;
+    let perp = u.x * w.y - u.y * w.x;
+    let v_perp = u.x * r.vel.y - u.y * r.vel.x;
+    let vcap = sqrt(r.vel.x * r.vel.x + r.vel.y * r.vel.y + r.vmax * r.vmax);
+    let t_perp = shrink(time_1d(-perp, v_perp, vcap, r.amax));
+    var k_min = 0u;
+    if t_perp > 0.0 && dt > 0.0 {
+        k_min = u32(ceil(t_perp / dt));
     }
-    let t_step = max(dt, 0.0);
-    var n = 0u;
-    var last = vec2<f32>(0.0, 0.0);
-    var last_rest = false;
-    var last_reachable = false;
-    for (var i = 0u; i < n_max; i++) {
-        let t = f32(i) * t_step;
-        let q = ball_pos3(b, t);
-        if !in_bounds(q.xy) {
-            break;
+    let base = ai * p.sample_cap;
+    for (var i = k_min; i < n; i++) {
+        if i > best_of(slot) {
+            per_robot[idx] = vec4<u32>(2u, 0u, 0u, 0u);
+            return;
         }
-        let reachable = q.z <= p.robot_height;
-        let at_rest = t >= b.stop_time;
-        n = i + 1u;
-        last = q.xy;
-        last_rest = at_rest;
-        last_reachable = reachable;
+        let q = samples[base + i];
         let tk = f32(i) * dt;
-        if reachable && !(time_2d_lower_bound(r.pos, r.vel, q.xy, r.vmax, r.amax) > tk) {
-            if time_2d(q.xy - r.pos, r.vel, r.vmax, r.amax) <= tk {
+        if q.z > 0.5 && !(time_2d_lower_bound(r.pos, r.vel, q.xy, r.vmax, r.amax) > tk) {
+            if reaches_by(q.xy - r.pos, r.vel, r.vmax, r.amax, tk) {
+                atomicMax(&team_best[slot], ~i);
                 per_robot[idx] = vec4<u32>(1u, i, i, 0u);
                 return;
             }
         }
-        if at_rest {
-            break;
-        }
     }
-    if n > 0u && last_rest && last_reachable {
-        let t = time_2d(last - r.pos, r.vel, r.vmax, r.amax);
+    if n > 0u && path.y == 1u {
         let k_rest = n - 1u;
+        if max(k_rest, k_min) > best_of(slot) {
+            per_robot[idx] = vec4<u32>(2u, 0u, 0u, 0u);
+            return;
+        }
+        let last = samples[base + k_rest].xy;
+        let t = time_2d(last - r.pos, r.vel, r.vmax, r.amax);
         var k = max(u32(ceil(t / dt)), k_rest);
         if f32(k) * dt < t && k != NONE {
             k += 1u;
         }
+        atomicMax(&team_best[slot], ~k);
         per_robot[idx] = vec4<u32>(1u, k, k_rest, 0u);
         return;
     }
@@ -415,7 +576,8 @@ fn reduce_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     var best_s = array<u32, 2>(0u, 0u);
     for (var ri = 0u; ri < p.n_robots; ri++) {
         let h = per_robot[ai * p.n_robots + ri];
-        if h.x == 0u {
+        // 0: no interception, 2: pruned (cannot win).
+        if h.x != 1u {
             continue;
         }
         let rb = frame.robots[ri];
@@ -430,5 +592,5 @@ fn reduce_main(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
     }
     per_action[2u * ai] = vec4<u32>(best_r[0], best_k[0], best_s[0], best_r[1]);
-    per_action[2u * ai + 1u] = vec4<u32>(best_k[1], best_s[1], 0u, 0u);
+    per_action[2u * ai + 1u] = vec4<u32>(best_k[1], best_s[1], paths[ai].z, 0u);
 }

@@ -27,6 +27,11 @@ fn reduced_grid(c: &Config) -> ActionGrid {
     )
 }
 
+/// CI sets TIKITAKA_REQUIRE_GPU=1: there a missing adapter is a failure, not a skip.
+fn gpu_required() -> bool {
+    std::env::var("TIKITAKA_REQUIRE_GPU").as_deref() == Ok("1")
+}
+
 /// The GPU sweep, or `None` (skip) when no adapter exists and the GPU is not required.
 fn gpu_or_skip(c: &Config, grid: &ActionGrid) -> Option<GpuSweep> {
     match GpuSweep::new(c, grid) {
@@ -35,7 +40,7 @@ fn gpu_or_skip(c: &Config, grid: &ActionGrid) -> Option<GpuSweep> {
             Some(g)
         }
         Err(e) => {
-            if std::env::var("TIKITAKA_REQUIRE_GPU").as_deref() == Ok("1") {
+            if gpu_required() {
                 panic!("TIKITAKA_REQUIRE_GPU=1 but the GPU sweep is unavailable: {e:#}");
             }
             eprintln!("skipped: GPU sweep unavailable ({e:#}); set TIKITAKA_REQUIRE_GPU=1 to fail");
@@ -297,7 +302,11 @@ fn sweeper_gpu_backend_matches_reference_digest_or_falls_back() {
     let grid = reduced_grid(&c);
     let mut s = Sweeper::with_grid(&c, SweepBackend::Gpu, grid.clone());
     if let Some(why) = &s.gpu_unavailable {
-        // The Sweeper falls back to the CPU and says why; the GPU requirement is checked above.
+        // The Sweeper falls back to the CPU and says why.
+        assert!(
+            !gpu_required(),
+            "TIKITAKA_REQUIRE_GPU=1 but the Sweeper fell back: {why}"
+        );
         assert_eq!(s.backend(), tikitaka::pass::Backend::Cpu);
         eprintln!("GPU unavailable, Sweeper fell back to the CPU: {why}");
         return;

@@ -16,10 +16,12 @@
 //! accuracy), so a decision T_k ≤ k·Δt within rounding of a tie can go the other way: results
 //! equal the reference except at such near-ties (`tests/sweep_gpu.rs` counts them).
 
-use super::frame::{Frame, Hit, KickedBall, Outcome};
+use super::frame::{Frame, Hit, KickedBall, Outcome, ball_params};
 use super::grid::{Action, ActionGrid};
 use super::scene::Team;
 use crate::config::{Config, KickMode};
+use crate::physics::intercept::MAX_SAMPLES;
+use crate::physics::{BallParams, ChipBall, StraightBall};
 use anyhow::{Context, anyhow, bail};
 use bytemuck::{Pod, Zeroable};
 use std::sync::mpsc;
@@ -55,7 +57,8 @@ struct Params {
     gravity: f32,
     stride_intercept: u32,
     stride_reduce: u32,
-    pad: [u32; 3],
+    sample_cap: u32,
+    pad: [u32; 2],
 }
 
 /// `Robot` of the shader (32 bytes).
@@ -112,9 +115,18 @@ struct Buffers {
     actions: wgpu::Buffer,
     per_robot: wgpu::Buffer,
     per_action: wgpu::Buffer,
+    /// Per action and team, the best step so far (zeroed before every frame).
+    team_best: wgpu::Buffer,
+    /// Samples per action the samples buffer holds.
+    sample_cap: usize,
+    /// The ball samples and per-action path ends: only the shaders touch them (the bind groups
+    /// use them; kept here to show what the buffers are).
+    _samples: wgpu::Buffer,
+    _paths: wgpu::Buffer,
     readback: wgpu::Buffer,
     /// Created on first use by [`GpuSweep::robot_steps`].
     per_robot_readback: Option<wgpu::Buffer>,
+    bind_sample: wgpu::BindGroup,
     bind_intercept: wgpu::BindGroup,
     bind_reduce: wgpu::BindGroup,
 }
@@ -124,6 +136,7 @@ pub struct GpuSweep {
     device: wgpu::Device,
     queue: wgpu::Queue,
     adapter: String,
+    sample: wgpu::ComputePipeline,
     intercept: wgpu::ComputePipeline,
     reduce: wgpu::ComputePipeline,
     buffers: Buffers,
@@ -131,6 +144,9 @@ pub struct GpuSweep {
     uploaded: Vec<GpuAction>,
     /// Staging for the per-frame upload (kept to avoid an allocation per frame).
     staging: Vec<u8>,
+    /// GPU robot slot → index into `Frame::robots`: robots are uploaded nearest to the kick
+    /// point first, so the likely first interceptors finish early and the others stop sooner.
+    order: Vec<usize>,
 }
 
 /// A 2D dispatch of `invocations` in workgroups of [`WORKGROUP`]: (x groups, y groups, the
@@ -193,27 +209,27 @@ impl GpuSweep {
                 cache: None,
             })
         };
+        let sample = pipeline("sample_main");
         let intercept = pipeline("intercept_main");
         let reduce = pipeline("reduce_main");
         if let Some(e) = pollster::block_on(scope.pop()) {
             bail!("shaders/sweep.wgsl rejected by {adapter_name}: {e}");
         }
-        let buffers = Self::create_buffers(
-            &device,
-            &intercept,
-            &reduce,
-            grid.len(),
-            config.pass.max_robots as usize,
-        );
+        let pipelines = [&sample, &intercept, &reduce];
+        let robots = config.pass.max_robots as usize;
+        let cap = sample_cap(&ball_params(config), config.pass.dt, grid.actions());
+        let buffers = Self::create_buffers(&device, pipelines, grid.len(), robots, cap);
         let mut s = Self {
             device,
             queue,
             adapter: adapter_name,
+            sample,
             intercept,
             reduce,
             buffers,
             uploaded: Vec::new(),
             staging: Vec::new(),
+            order: Vec::new(),
         };
         s.upload_actions(grid.actions());
         Ok(s)
@@ -226,12 +242,12 @@ impl GpuSweep {
 
     fn create_buffers(
         device: &wgpu::Device,
-        intercept: &wgpu::ComputePipeline,
-        reduce: &wgpu::ComputePipeline,
+        [sample, intercept, reduce]: [&wgpu::ComputePipeline; 3],
         actions: usize,
         robots: usize,
+        cap: usize,
     ) -> Buffers {
-        let (na, nr) = (actions.max(1), robots.max(1));
+        let (na, nr, cap) = (actions.max(1), robots.max(1), cap.max(1));
         let storage = |label, size: usize, extra| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
@@ -256,6 +272,9 @@ impl GpuSweep {
             wgpu::BufferUsages::COPY_SRC,
         );
         let per_action = storage("sweep per action", na * 32, wgpu::BufferUsages::COPY_SRC);
+        let team_best = storage("sweep team best", na * 8, wgpu::BufferUsages::COPY_DST);
+        let samples = storage("sweep samples", na * cap * 16, wgpu::BufferUsages::empty());
+        let paths = storage("sweep paths", na * 16, wgpu::BufferUsages::empty());
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sweep readback"),
             size: (na * 32) as u64,
@@ -267,6 +286,9 @@ impl GpuSweep {
             actions_buf.as_entire_binding(),
             per_robot.as_entire_binding(),
             per_action.as_entire_binding(),
+            team_best.as_entire_binding(),
+            samples.as_entire_binding(),
+            paths.as_entire_binding(),
         ];
         // Automatic layouts only hold the bindings an entry point uses.
         let bind = |p: &wgpu::ComputePipeline, used: &[u32]| {
@@ -283,8 +305,9 @@ impl GpuSweep {
                 entries: &e,
             })
         };
-        let bind_intercept = bind(intercept, &[0, 1, 2]);
-        let bind_reduce = bind(reduce, &[0, 2, 3]);
+        let bind_sample = bind(sample, &[0, 1, 5, 6]);
+        let bind_intercept = bind(intercept, &[0, 1, 2, 4, 5, 6]);
+        let bind_reduce = bind(reduce, &[0, 2, 3, 6]);
         Buffers {
             actions_cap: na,
             robots_cap: nr,
@@ -292,28 +315,36 @@ impl GpuSweep {
             actions: actions_buf,
             per_robot,
             per_action,
+            team_best,
+            sample_cap: cap,
+            _samples: samples,
+            _paths: paths,
             readback,
             per_robot_readback: None,
+            bind_sample,
             bind_intercept,
             bind_reduce,
         }
     }
 
-    /// Makes room for `actions` × `robots` (only grows; normally never, the grid is fixed).
-    fn ensure_capacity(&mut self, actions: usize, robots: usize) {
+    /// Makes room for `actions` × `robots` and `cap` samples per action (only grows; normally
+    /// never: the grid, the robot limit and the ball model are fixed).
+    fn ensure_capacity(&mut self, actions: usize, robots: usize, cap: usize) {
         let b = &self.buffers;
-        if actions <= b.actions_cap && robots <= b.robots_cap {
+        if actions <= b.actions_cap && robots <= b.robots_cap && cap <= b.sample_cap {
             return;
         }
         let (na, nr) = (actions.max(b.actions_cap), robots.max(b.robots_cap));
-        self.buffers = Self::create_buffers(&self.device, &self.intercept, &self.reduce, na, nr);
+        let cap = cap.max(b.sample_cap);
+        let pipelines = [&self.sample, &self.intercept, &self.reduce];
+        self.buffers = Self::create_buffers(&self.device, pipelines, na, nr, cap);
         self.uploaded.clear();
     }
 
     fn upload_actions(&mut self, actions: &[Action]) {
         let a: Vec<GpuAction> = actions.iter().map(GpuAction::of).collect();
         if a != self.uploaded {
-            self.ensure_capacity(a.len(), 0);
+            self.ensure_capacity(a.len(), 0, 0);
             self.queue
                 .write_buffer(&self.buffers.actions, 0, bytemuck::cast_slice(&a));
             self.uploaded = a;
@@ -329,7 +360,8 @@ impl GpuSweep {
         with_robots: bool,
     ) -> anyhow::Result<(Vec<u32>, Vec<u32>)> {
         let n_robots = frame.robots.len();
-        self.ensure_capacity(actions.len(), n_robots);
+        let cap = sample_cap(&frame.ball, frame.dt, actions);
+        self.ensure_capacity(actions.len(), n_robots, cap);
         self.upload_actions(actions);
         let max_dim = self.device.limits().max_compute_workgroups_per_dimension;
         let inter = dispatch_size(actions.len() * n_robots, max_dim);
@@ -357,11 +389,18 @@ impl GpuSweep {
             gravity: b.chip.gravity,
             stride_intercept: inter.2,
             stride_reduce: red.2,
-            pad: [0; 3],
+            sample_cap: self.buffers.sample_cap as u32,
+            pad: [0; 2],
         };
         self.staging.clear();
         self.staging.extend_from_slice(bytemuck::bytes_of(&params));
-        for r in &frame.robots {
+        self.order.clear();
+        self.order.extend(0..n_robots);
+        let d2 = |i: usize| (frame.robots[i].pos - frame.origin).norm_squared();
+        self.order
+            .sort_by(|&a, &b| d2(a).total_cmp(&d2(b)).then(a.cmp(&b)));
+        for &i in &self.order {
+            let r = &frame.robots[i];
             let g = GpuRobot {
                 pos: [r.pos.x, r.pos.y],
                 vel: [r.vel.x, r.vel.y],
@@ -396,7 +435,14 @@ impl GpuSweep {
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
         if !actions.is_empty() {
-            // Two passes: the reduction reads what the first kernel wrote.
+            enc.clear_buffer(&bufs.team_best, 0, Some((actions.len() * 8) as u64));
+            // One pass per kernel: each reads what the one before wrote.
+            {
+                let mut pass = enc.begin_compute_pass(&Default::default());
+                pass.set_pipeline(&self.sample);
+                pass.set_bind_group(0, &bufs.bind_sample, &[]);
+                pass.dispatch_workgroups(red.0, red.1, 1);
+            }
             {
                 let mut pass = enc.begin_compute_pass(&Default::default());
                 pass.set_pipeline(&self.intercept);
@@ -420,6 +466,12 @@ impl GpuSweep {
             return Ok((Vec::new(), Vec::new()));
         }
         let per_action = read_back(&self.device, &bufs.readback, out_bytes)?;
+        if let Some(i) = per_action.chunks_exact(8).position(|w| w[6] != 0) {
+            bail!(
+                "action {i}: ball path longer than the {} samples reserved",
+                bufs.sample_cap
+            );
+        }
         let per_robot = match (&bufs.per_robot_readback, with_robots && robot_bytes > 0) {
             (Some(rb), true) => read_back(&self.device, rb, robot_bytes)?,
             _ => Vec::new(),
@@ -430,7 +482,7 @@ impl GpuSweep {
     /// The outcome of every action, in grid order.
     pub fn outcomes(&mut self, frame: &Frame, actions: &[Action]) -> anyhow::Result<Vec<Outcome>> {
         let (per_action, _) = self.run(frame, actions, false)?;
-        Ok(decode(frame, actions, &per_action))
+        Ok(decode(frame, actions, &per_action, &self.order))
     }
 
     /// The outcomes and, per action and robot (frame order), the step the GPU found for that
@@ -441,18 +493,43 @@ impl GpuSweep {
         actions: &[Action],
     ) -> anyhow::Result<(Vec<Outcome>, Vec<RobotStep>)> {
         let (per_action, per_robot) = self.run(frame, actions, true)?;
-        let steps = per_robot
-            .chunks_exact(4)
-            .map(|h| match h[0] {
+        let nr = frame.robots.len();
+        let mut steps = vec![RobotStep::Miss; actions.len() * nr];
+        for (slot, h) in per_robot.chunks_exact(4).enumerate() {
+            let (a, r) = (slot / nr, self.order[slot % nr]);
+            steps[a * nr + r] = match h[0] {
                 1 => RobotStep::Hit {
                     k: h[1],
                     sample: h[2],
                 },
                 2 => RobotStep::Pruned,
                 _ => RobotStep::Miss,
-            })
-            .collect();
-        Ok((decode(frame, actions, &per_action), steps))
+            };
+        }
+        Ok((decode(frame, actions, &per_action, &self.order), steps))
+    }
+}
+
+/// Samples per action the buffer must hold: the longest path of `actions` (the stop time does
+/// not depend on where the ball starts), plus a margin for rounding; at most
+/// `physics::intercept::MAX_SAMPLES`. A path cut by the cap is reported, never used.
+fn sample_cap(ball: &BallParams, dt: f32, actions: &[Action]) -> usize {
+    if !(dt > 0.0 && dt.is_finite()) {
+        return 1;
+    }
+    let origin = crate::geometry::Vec2::zeros();
+    let longest = actions
+        .iter()
+        .map(|a| match a.mode {
+            KickMode::Flat => StraightBall::kicked(ball, origin, a.dir * a.speed).stop_time(),
+            KickMode::Chip => ChipBall::kicked(ball, origin, a.dir, a.speed).stop_time(),
+        })
+        .fold(0.0f32, f32::max);
+    let steps = (longest / dt).ceil();
+    if steps.is_finite() && steps < MAX_SAMPLES as f32 {
+        (steps as usize + 3).min(MAX_SAMPLES)
+    } else {
+        MAX_SAMPLES
     }
 }
 
@@ -479,16 +556,17 @@ fn read_back(device: &wgpu::Device, buf: &wgpu::Buffer, bytes: u64) -> anyhow::R
     Ok(out)
 }
 
-/// Per action 8 u32 (ours: robot index, k, sample; theirs: robot index, k, sample; 2 unused)
-/// into outcomes; the point is the CPU's own ball model at the reported sample.
-fn decode(frame: &Frame, actions: &[Action], per_action: &[u32]) -> Vec<Outcome> {
+/// Per action 8 u32 (ours: robot slot, k, sample; theirs: robot slot, k, sample; 2 unused)
+/// into outcomes (`order`: slot → frame robot); the point is the CPU's own ball model at the reported sample.
+fn decode(frame: &Frame, actions: &[Action], per_action: &[u32], order: &[usize]) -> Vec<Outcome> {
     actions
         .iter()
         .zip(per_action.chunks_exact(8))
         .map(|(a, w)| {
             let ball = frame.ball_of(a);
             let hit = |r: u32, k: u32, sample: u32| {
-                let robot = frame.robots.get(r as usize).filter(|_| r != NONE)?;
+                let i = *order.get(r as usize).filter(|_| r != NONE)?;
+                let robot = &frame.robots[i];
                 Some(Hit {
                     id: robot.id,
                     k,
