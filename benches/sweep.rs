@@ -82,5 +82,47 @@ fn bench(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, bench);
+/// The GPU path alone (upload, three kernels, readback: `GpuSweep::outcomes`), on the scenes
+/// above, after checking that it gives the reference's digest on each of them.
+fn bench_gpu(c: &mut Criterion) {
+    use tikitaka::pass::gpu::GpuSweep;
+    use tikitaka::pass::{ActionGrid, Frame, digest, reference};
+    let config = Config::default();
+    let grid = ActionGrid::from_config(&config);
+    let mut gpu = match GpuSweep::new(&config, &grid) {
+        Ok(g) => g,
+        Err(e) => {
+            eprintln!("gpu_outcomes skipped: {e:#}");
+            return;
+        }
+    };
+    let frames: Vec<Frame> = scenes()
+        .iter()
+        .map(|s| Frame::new(&config, &s.world, s.leader, s.goalie).unwrap())
+        .collect();
+    let mut same = 0;
+    for f in &frames {
+        let a = digest(&reference::outcomes(f, grid.actions()));
+        let b = digest(&gpu.outcomes(f, grid.actions()).unwrap());
+        same += (a == b) as usize;
+    }
+    println!(
+        "gpu adapter {}: same digest as the reference on {same} of {} scenes",
+        gpu.adapter(),
+        frames.len()
+    );
+    let mut group = c.benchmark_group("sweep_full_grid");
+    group.sample_size(20);
+    let mut i = 0;
+    group.bench_function("gpu_outcomes", |b| {
+        b.iter(|| {
+            let f = &frames[i % frames.len()];
+            i += 1;
+            gpu.outcomes(f, grid.actions()).unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench, bench_gpu);
 criterion_main!(benches);

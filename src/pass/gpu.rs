@@ -136,6 +136,7 @@ pub struct GpuSweep {
     device: wgpu::Device,
     queue: wgpu::Queue,
     adapter: String,
+    software: bool,
     sample: wgpu::ComputePipeline,
     intercept: wgpu::ComputePipeline,
     reduce: wgpu::ComputePipeline,
@@ -223,6 +224,7 @@ impl GpuSweep {
             device,
             queue,
             adapter: adapter_name,
+            software: info.device_type == wgpu::DeviceType::Cpu,
             sample,
             intercept,
             reduce,
@@ -238,6 +240,12 @@ impl GpuSweep {
     /// The adapter in use: name, device type, backend.
     pub fn adapter(&self) -> &str {
         &self.adapter
+    }
+
+    /// Whether the adapter is a software renderer on the CPU (lavapipe, WARP, SwiftShader):
+    /// correct, but slower than the CPU fast path, so `auto` does not pick it.
+    pub fn is_software(&self) -> bool {
+        self.software
     }
 
     fn create_buffers(

@@ -111,7 +111,7 @@ pub struct Sweeper {
 
 impl Sweeper {
     /// Picks the backend from `[pass] backend`; `auto` and `gpu` fall back to the CPU fast path
-    /// (logging why) when no adapter is found.
+    /// (logging why) when no adapter is found; `auto` also passes over a software adapter.
     pub fn new(config: &Config) -> Self {
         Self::with_backend(config, config.pass.backend)
     }
@@ -126,6 +126,11 @@ impl Sweeper {
             SweepBackend::Reference => (Backend::Reference, None, None),
             SweepBackend::Cpu => (Backend::Cpu, None, None),
             SweepBackend::Auto | SweepBackend::Gpu => match gpu::GpuSweep::new(config, &grid) {
+                Ok(g) if choice == SweepBackend::Auto && g.is_software() => {
+                    let why = format!("only a software adapter, {}: slower", g.adapter());
+                    tracing::info!("GPU sweep not used ({why}); using the CPU fast path");
+                    (Backend::Cpu, None, Some(why))
+                }
                 Ok(g) => (Backend::Gpu, Some(g), None),
                 Err(e) => {
                     tracing::warn!("GPU sweep unavailable ({e:#}); using the CPU fast path");
