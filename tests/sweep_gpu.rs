@@ -201,7 +201,7 @@ fn check(c: &Config, gpu: &mut GpuSweep, grid: &ActionGrid, sc: &Scene, what: &s
     // Pruned robots could not have won: their own step is not earlier than their team's best.
     for (i, a) in actions.iter().enumerate() {
         let row = &steps[i * nr..(i + 1) * nr];
-        if !row.iter().any(|s| *s == RobotStep::Pruned) {
+        if !row.contains(&RobotStep::Pruned) {
             continue;
         }
         frame.sample(a, &mut samples);

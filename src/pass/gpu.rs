@@ -30,6 +30,8 @@ use std::sync::mpsc;
 pub const SHADER: &str = include_str!("../../shaders/sweep.wgsl");
 
 const WORKGROUP: u32 = 64;
+/// A sweep that takes longer than this is abandoned (the Sweeper answers from the CPU).
+const POLL_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
 /// "No robot" in the per-action output.
 const NONE: u32 = u32::MAX;
 
@@ -367,6 +369,9 @@ impl GpuSweep {
         actions: &[Action],
         with_robots: bool,
     ) -> anyhow::Result<(Vec<u32>, Vec<u32>)> {
+        // Errors of this frame's GPU work come back here instead of wgpu's default panic.
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let invalid = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let n_robots = frame.robots.len();
         let cap = sample_cap(&frame.ball, frame.dt, actions);
         self.ensure_capacity(actions.len(), n_robots, cap);
@@ -470,6 +475,11 @@ impl GpuSweep {
             }
         }
         self.queue.submit([enc.finish()]);
+        for (what, scope) in [("invalid", invalid), ("out of memory", oom)] {
+            if let Some(e) = pollster::block_on(scope.pop()) {
+                bail!("GPU sweep {what} on {}: {e}", self.adapter);
+            }
+        }
         if actions.is_empty() {
             return Ok((Vec::new(), Vec::new()));
         }
@@ -549,7 +559,10 @@ fn read_back(device: &wgpu::Device, buf: &wgpu::Buffer, bytes: u64) -> anyhow::R
         let _ = tx.send(r);
     });
     device
-        .poll(wgpu::PollType::wait_indefinitely())
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: Some(POLL_TIMEOUT),
+        })
         .context("waiting for the GPU sweep")?;
     rx.recv()
         .context("GPU readback never completed")?
@@ -606,6 +619,41 @@ mod tests {
         assert_eq!(size_of::<Params>(), 96);
         assert_eq!(size_of::<GpuRobot>(), 32);
         assert_eq!(size_of::<GpuAction>(), 16);
+    }
+
+    #[test]
+    fn sample_cap_holds_every_path_of_the_grid() {
+        let c = Config::default();
+        let grid = ActionGrid::from_config(&c);
+        let ball = ball_params(&c);
+        let cap = sample_cap(&ball, c.pass.dt, grid.actions());
+        // The flat 6.5 m/s kick rolls for about 6.8 s: about 410 samples at 60 Hz.
+        assert!((400..=440).contains(&cap), "{cap}");
+        let bounds = crate::physics::FieldBounds {
+            half_length: 100.0,
+            half_width: 100.0,
+        };
+        let mut out = Vec::new();
+        for a in grid.actions() {
+            let o = crate::geometry::Vec2::new(-3.0, 1.0);
+            match a.mode {
+                KickMode::Flat => crate::physics::sample_straight(
+                    &StraightBall::kicked(&ball, o, a.dir * a.speed),
+                    c.pass.dt,
+                    &bounds,
+                    &mut out,
+                ),
+                KickMode::Chip => crate::physics::sample_chip(
+                    &ChipBall::kicked(&ball, o, a.dir, a.speed),
+                    c.pass.dt,
+                    &bounds,
+                    c.robot.height,
+                    &mut out,
+                ),
+            }
+            assert!(out.len() <= cap, "{a:?}: {} samples", out.len());
+        }
+        assert_eq!(sample_cap(&ball, 0.0, grid.actions()), 1);
     }
 
     #[test]
