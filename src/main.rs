@@ -32,6 +32,10 @@ enum Command {
         #[arg(long)]
         color: Option<tikitaka::config::TeamColor>,
     },
+    /// Play a whole match in the embedded simulator and print the result.
+    Match(tikitaka::cli::match_::MatchArgs),
+    /// Run the embedded simulator as a grSim-compatible network server.
+    Sim(tikitaka::cli::sim::SimArgs),
     /// Print the effective configuration (defaults with --config files layered over them).
     Config,
     /// Inspect, record, replay and dump SSL log files.
@@ -52,16 +56,16 @@ enum Command {
     },
     /// The feasible collaborative behaviour set of one scene: size, best CACOPs, time per sweep.
     Sweep(SweepArgs),
-    /// Pictures: `heatmap feasible --scene FILE --out feasible.png` (the paper's Fig. 5).
-    Heatmap {
-        /// What to draw (only `feasible` so far).
-        #[arg(value_parser = ["feasible"])]
-        kind: String,
-        #[command(flatten)]
-        scene: SceneArgs,
-        #[arg(long, default_value = "feasible.png")]
-        out: PathBuf,
-    },
+    /// Ball and interception models: `model ball`, `model intercept`.
+    Model(tikitaka::cli::model::ModelArgs),
+    /// Pictures: `heatmap intercept` (the paper's Fig. 2/3), `heatmap feasible` (Fig. 5).
+    Heatmap(tikitaka::cli::heatmap::HeatmapArgs),
+    /// Train the pass scorer (deep Q-learning in self-play).
+    #[command(subcommand)]
+    Train(tikitaka::cli::train::TrainCommand),
+    /// The paper's experiments: `eval 4v4` (passing), `eval passscore` (Fig. 6).
+    #[command(subcommand)]
+    Eval(tikitaka::cli::eval::EvalCommand),
 }
 
 #[derive(clap::Args)]
@@ -138,6 +142,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
             })?
         }
+        Command::Match(a) => tikitaka::cli::match_::run(&a, &config)?,
+        Command::Sim(a) => tikitaka::cli::sim::run(&a, &config)?,
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
@@ -164,9 +170,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 &config,
             )?
         }
-        Command::Heatmap { scene, out, .. } => {
-            tikitaka::cli::sweep::heatmap_feasible(&scene.source(), &out, &config)?
-        }
+        Command::Model(a) => tikitaka::cli::model::run(&a)?,
+        Command::Heatmap(a) => tikitaka::cli::heatmap::run(&a, &config)?,
+        Command::Train(c) => tikitaka::cli::train::run(c, &config)?,
+        Command::Eval(c) => tikitaka::cli::eval::run(c, &config)?,
     }
     Ok(())
 }

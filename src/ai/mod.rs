@@ -8,6 +8,7 @@ pub mod attack;
 pub mod context;
 pub mod motion;
 pub mod roles;
+pub mod sim_team;
 pub mod skills;
 pub mod sweep_planner;
 
@@ -68,7 +69,7 @@ pub struct Context {
 /// Safety margins on top of the rules' numbers.
 const STOP_SPEED: f32 = 1.2;
 const STOP_DISTANCE: f32 = 0.5 + 0.2;
-const DEFENSE_CLEARANCE: f32 = 0.09 + 0.06;
+const DEFENSE_CLEARANCE: f32 = 0.09 + 0.12;
 
 /// The pass the team is playing: the kicker's aim and the receiver's target.
 #[derive(Clone, Copy, Debug)]
@@ -94,14 +95,18 @@ pub struct Team {
     last_situation: Option<Situation>,
     /// Ball position when the current set piece started (to notice it moved).
     set_piece_ball: Option<Vec2>,
+    /// The leader's last shot or clearance (leader, decision, since), kept briefly so the robot
+    /// can line up instead of chasing an aim point that moves every frame.
+    held: Option<(u32, Decision, f64)>,
+    /// What each robot did last tick: (id, role, target), for tests and tracing.
+    pub roles: Vec<(u32, String, Vec2)>,
+    /// `TIKITAKA_TRACE_ROBOT=id` prints that robot's role, target and command every tick.
+    trace_robot: Option<u32>,
 }
 
 impl Team {
     pub fn new(config: &Config) -> Self {
-        let planner = sweep_planner::SweepPassPlanner::new(
-            config,
-            Box::new(sweep_planner::ProvisionalScorer),
-        );
+        let planner = sweep_planner::SweepPassPlanner::new(config, None);
         Self::with_planner(config, Box::new(planner))
     }
 
@@ -116,6 +121,9 @@ impl Team {
             no_touch: None,
             last_situation: None,
             set_piece_ball: None,
+            held: None,
+            roles: Vec::new(),
+            trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT").ok().and_then(|v| v.parse().ok()),
         }
     }
 
@@ -144,6 +152,7 @@ impl Team {
 
     /// One decision for every robot of ours.
     pub fn tick(&mut self, world: &World, ctx: &Context) -> Commands {
+        self.roles.clear();
         if matches!(ctx.situation, Situation::Halt | Situation::Timeout) {
             self.pass = None;
             return Commands::stop_all(world.ours.iter().map(|r| r.id));
@@ -192,6 +201,19 @@ impl Team {
             out.push(self.goalie(world, g, ctx, &skill));
         }
         out.extend(self.field_players(world, &field_robots, ctx, &skill));
+        if let Some(id) = self.trace_robot {
+            let robot = world.our_robot(id);
+            let role = self.roles.iter().find(|r| r.0 == id);
+            let cmd = out.iter().find(|c| c.id == id);
+            eprintln!(
+                "trace t={:.2} {:?} robot {id} at {:?} role {:?} cmd {:?}",
+                world.time,
+                ctx.situation,
+                robot.map(|r| (r.pos.x, r.pos.y)),
+                role.map(|r| (&r.1, r.2.x, r.2.y)),
+                cmd.map(|c| (c.vel.x, c.vel.y, c.kick.is_some()))
+            );
+        }
         Commands { robots: out }
     }
 
@@ -365,6 +387,7 @@ impl Team {
                     .filter(|p| p.kicker == leader.id || p.kicked)
                     .map(|p| p.receiver);
                 commands.push(self.lead(world, leader, ctx, skill, &ball));
+                self.roles.push((leader.id, "leader".into(), ball.pos));
                 // The planned receiver waits at the pass point.
                 if let Some(rid) = receiver
                     && let Some(r) = rest.iter().find(|r| r.id == rid).copied()
@@ -387,6 +410,7 @@ impl Team {
                         )
                     };
                     commands.push(cmd);
+                    self.roles.push((r.id, "receiver".into(), plan.point));
                 }
             }
         }
@@ -407,6 +431,7 @@ impl Team {
                 .map_or(r.pos, |s| s.target);
             let obs = self.obstacles(world, r.id, ctx, false);
             let target = clamp_to_situation(target, &f, ctx, ball_pos);
+            self.roles.push((r.id, name.clone(), target));
             commands.push(skills::go_to(
                 skill,
                 r,
@@ -435,7 +460,6 @@ impl Team {
         skill: &SkillContext,
         ball: &Ball,
     ) -> Option<&'a Robot> {
-        let _ = ctx;
         if let Some(plan) = self.pass {
             let expired = world.time - plan.since > if plan.kicked { 4.0 } else { 3.0 };
             if expired {
@@ -449,6 +473,14 @@ impl Team {
                     return Some(*r);
                 }
             }
+        }
+        // Balls inside a defense area are the keeper's (ours) or out of reach (theirs).
+        let f = &world.field;
+        let placing = matches!(ctx.situation, Situation::Placement { .. });
+        if !placing
+            && (f.in_our_defense_area(ball.pos, 0.05) || f.in_their_defense_area(ball.pos, 0.05))
+        {
+            return None;
         }
         let candidates = robots.iter().filter(|r| Some(r.id) != self.no_touch);
         let current = self.pass.filter(|p| !p.kicked).map(|p| p.kicker);
@@ -489,7 +521,13 @@ impl Team {
             .collect();
         match ctx.situation {
             Situation::Placement { target, .. } => {
-                return self.place_ball(leader, ball, target, skill, &obs_no_ball);
+                // The placer may cross defense areas (they are only fouls in play).
+                let robots_only: Vec<Obstacle> = obs_no_ball
+                    .iter()
+                    .filter(|o| matches!(o, Obstacle::Circle { .. }))
+                    .copied()
+                    .collect();
+                return self.place_ball(leader, ball, target, skill, &robots_only);
             }
             Situation::KickoffPrepare { .. } | Situation::PenaltyPrepare { .. } => {
                 // Wait behind the ball, facing the opponent goal, without touching it.
@@ -512,6 +550,11 @@ impl Team {
             ctx.situation,
             Situation::Kickoff { .. } | Situation::FreeKick { .. } | Situation::Penalty { .. }
         );
+        // The first contact in a set piece counts as the kick even when it is only a push:
+        // from then on this robot may not touch the ball before another robot has.
+        if set_piece && (leader.pos - ball.pos).norm() < skill.touch_distance() + 0.05 {
+            self.no_touch = Some(leader.id);
+        }
         let decision = if matches!(ctx.situation, Situation::Penalty { .. }) {
             attack::shoot_decision(world, ball.pos, leader.id, &self.config).unwrap_or(
                 Decision::Shoot {
@@ -604,10 +647,25 @@ impl Team {
         }
         self.pass = None;
         let _ = skill;
-        attack::decide(world, leader, ball, &self.config, self.planner.as_mut())
+        if let Some((id, d, since)) = self.held
+            && id == leader.id
+            && world.time - since < 0.8
+        {
+            return d;
+        }
+        let d = attack::decide(world, leader, ball, &self.config, self.planner.as_mut());
+        if matches!(d, Decision::Shoot { .. } | Decision::Clear { .. }) {
+            self.held = Some((leader.id, d, world.time));
+        }
+        if self.trace_robot.is_some() {
+            eprintln!("decide t={:.2} leader {} ball ({:.2},{:.2}): {d:?}", world.time, leader.id, ball.pos.x, ball.pos.y);
+        }
+        d
     }
 
-    /// Ball placement: push the ball with the dribbler to the target, then back off.
+    /// Ball placement: the placer stands on the target's side of the ball, facing it, takes it
+    /// with the dribbler and pulls it back to the target (this works against walls and in the
+    /// run-off area, where a robot could not get behind the ball), then releases and backs off.
     fn place_ball(
         &mut self,
         r: &Robot,
@@ -617,34 +675,45 @@ impl Team {
         obs: &[Obstacle],
     ) -> RobotCommand {
         let to_target = target - ball.pos;
-        if to_target.norm() < 0.08 && ball.vel.norm() < 0.2 {
-            // Done: step back out of the 0.05 m zone (further, to make room for a force start).
-            let away = r.pos - ball.pos;
-            let dir = if away.norm() > 1e-3 {
-                away.normalize()
-            } else {
-                Vec2::new(-1.0, 0.0)
-            };
-            let spot = ball.pos + dir * 0.6;
+        let dist = to_target.norm();
+        let touch = skill.touch_distance();
+        let from_ball = r.pos - ball.pos;
+        if dist < 0.06 && ball.vel.norm() < 0.2 {
+            // Done: release and step back, well clear (a force start needs 0.5 m).
+            let dir = if from_ball.norm() > 1e-3 { from_ball.normalize() } else { Vec2::new(-1.0, 0.0) };
             let mut o = obs.to_vec();
-            o.push(Obstacle::Circle {
-                center: ball.pos,
-                radius: 0.1,
-            });
-            return skills::go_to(
-                skill,
-                r,
-                spot,
-                angle_of(ball.pos - r.pos),
-                &o,
-                &skill.limits,
-            );
+            o.push(Obstacle::Circle { center: ball.pos, radius: 0.1 });
+            return skills::go_to(skill, r, ball.pos + dir * 0.7, angle_of(-dir), &o, &skill.limits);
         }
-        let mut cmd = skills::kick_ball(skill, r, ball, to_target, None, obs, &skill.limits);
-        // Slow down near the target so the ball stops on it.
-        let near = to_target.norm();
-        let speed_cap = (0.2 + near).min(0.8);
-        cmd.vel = motion::cap(cmd.vel, speed_cap.max(0.15));
+        let side = if dist > 0.05 {
+            to_target / dist
+        } else if from_ball.norm() > 1e-3 {
+            from_ball.normalize()
+        } else {
+            Vec2::new(-1.0, 0.0)
+        };
+        let face = angle_of(-side);
+        let heading_err = skills::wrap(face - r.orientation).abs();
+        let lateral = (from_ball - side * from_ball.dot(&side)).norm();
+        let holding = from_ball.norm() < touch + 0.03 && heading_err < 0.25;
+        let mut limits = skill.limits;
+        let goal = if holding {
+            // Carry: the robot's centre goes where the ball must end, plus the kicker offset.
+            limits.vel_max = (0.25 + 0.8 * dist).min(1.0);
+            target + side * touch
+        } else if from_ball.dot(&side) > 0.0 && lateral < 0.03 && heading_err < 0.15 {
+            // Lined up on the ball's target side: creep in to take it.
+            limits.vel_max = 0.4;
+            ball.pos + side * (touch - 0.01)
+        } else {
+            ball.pos + side * (touch + 0.15)
+        };
+        let mut o: Vec<Obstacle> = obs.to_vec();
+        if !holding && !(from_ball.dot(&side) > 0.0 && lateral < 0.03) {
+            o.push(Obstacle::Circle { center: ball.pos, radius: 0.1 });
+        }
+        let mut cmd = skills::go_to(skill, r, goal, face, &o, &limits);
+        cmd.dribbler = 1.0;
         cmd
     }
 
