@@ -106,7 +106,17 @@ pub struct Team {
 
 impl Team {
     pub fn new(config: &Config) -> Self {
-        let planner = sweep_planner::SweepPassPlanner::new(config, None);
+        // The scorer named in `[score]` (the learned MLP by default); the team's own linear
+        // scorer when that cannot be loaded.
+        let scorer: Option<Box<dyn sweep_planner::CacopScorer + Send>> =
+            match crate::score::from_config(config) {
+                Ok(s) => Some(Box::new(crate::score::team::ScorerAdapter(s))),
+                Err(e) => {
+                    tracing::warn!("[score] scorer unavailable ({e}); using the team's linear scorer");
+                    None
+                }
+            };
+        let planner = sweep_planner::SweepPassPlanner::new(config, scorer);
         Self::with_planner(config, Box::new(planner))
     }
 
