@@ -58,7 +58,10 @@ fn bench(c: &mut Criterion) {
             if k >= input.len() {
                 // Replay the input later in time, so every frame stays new to the tracker.
                 let shift = input.len() as f64 / 60.0;
-                input.iter_mut().flatten().for_each(|f| f.t_capture += shift);
+                input
+                    .iter_mut()
+                    .flatten()
+                    .for_each(|f| f.t_capture += shift);
                 k = 0;
             }
             for f in &input[k] {

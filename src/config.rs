@@ -560,10 +560,20 @@ impl SimConfig {
             ("referee.half_seconds", self.referee.half_seconds),
             ("referee.placement_seconds", self.referee.placement_seconds),
             ("referee.free_kick_seconds", self.referee.free_kick_seconds),
-            ("referee.no_progress_seconds", self.referee.no_progress_seconds),
-            ("referee.keeper_hold_seconds", self.referee.keeper_hold_seconds),
+            (
+                "referee.no_progress_seconds",
+                self.referee.no_progress_seconds,
+            ),
+            (
+                "referee.keeper_hold_seconds",
+                self.referee.keeper_hold_seconds,
+            ),
         ] {
-            check(v.is_finite() && v > 0.0, k, format!("must be a positive number, is {v}"));
+            check(
+                v.is_finite() && v > 0.0,
+                k,
+                format!("must be a positive number, is {v}"),
+            );
         }
         for (k, v) in [
             ("referee.half_time_seconds", self.referee.half_time_seconds),
@@ -577,7 +587,11 @@ impl SimConfig {
             ("vision.angle_noise", self.vision.angle_noise),
             ("vision.latency", self.vision.latency),
         ] {
-            check(v.is_finite() && v >= 0.0, k, format!("must be >= 0, is {v}"));
+            check(
+                v.is_finite() && v >= 0.0,
+                k,
+                format!("must be >= 0, is {v}"),
+            );
         }
         check(
             self.kick_efficiency <= 1.0,
@@ -589,17 +603,27 @@ impl SimConfig {
             ("ball_wall_restitution", self.ball_wall_restitution),
             ("vision.drop_rate", self.vision.drop_rate),
         ] {
-            check((0.0..=1.0).contains(&v), k, format!("must be in [0, 1], is {v}"));
+            check(
+                (0.0..=1.0).contains(&v),
+                k,
+                format!("must be in [0, 1], is {v}"),
+            );
         }
         check(
             (60..=10_000).contains(&self.step_hz),
             "step_hz",
-            format!("must be 60..=10000 (a step of 1/60 s or smaller), is {}", self.step_hz),
+            format!(
+                "must be 60..=10000 (a step of 1/60 s or smaller), is {}",
+                self.step_hz
+            ),
         );
         check(
             self.tick_hz >= 1 && self.step_hz % self.tick_hz == 0,
             "tick_hz",
-            format!("must divide step_hz ({}), is {}", self.step_hz, self.tick_hz),
+            format!(
+                "must divide step_hz ({}), is {}",
+                self.step_hz, self.tick_hz
+            ),
         );
         check(
             matches!(self.vision.cameras, 1 | 2 | 4),
@@ -668,7 +692,11 @@ impl ScoreConfig {
             self.model.clone()
         } else {
             let in_repo = repo_path(&self.model);
-            if in_repo.exists() { in_repo } else { self.model.clone() }
+            if in_repo.exists() {
+                in_repo
+            } else {
+                self.model.clone()
+            }
         }
     }
 
@@ -682,12 +710,18 @@ impl ScoreConfig {
         check(
             self.weights.len() == n,
             "weights",
-            format!("needs one weight per feature ({n}), has {}", self.weights.len()),
+            format!(
+                "needs one weight per feature ({n}), has {}",
+                self.weights.len()
+            ),
         );
         check(
             !self.hidden.is_empty() && self.hidden.iter().all(|&h| (1..=1024).contains(&h)),
             "hidden",
-            format!("needs 1..=1024 units per layer and at least one layer, is {:?}", self.hidden),
+            format!(
+                "needs 1..=1024 units per layer and at least one layer, is {:?}",
+                self.hidden
+            ),
         );
         check(
             (0.0..1.0).contains(&self.gamma),
@@ -705,7 +739,11 @@ impl ScoreConfig {
             format!("must be in [0, 1], is {}", self.epsilon),
         );
         check(self.batch >= 1, "batch", "must be at least 1".into());
-        check(self.target_sync >= 1, "target_sync", "must be at least 1".into());
+        check(
+            self.target_sync >= 1,
+            "target_sync",
+            "must be at least 1".into(),
+        );
         check(
             self.replay_capacity >= 1,
             "replay_capacity",
@@ -937,7 +975,11 @@ impl Config {
             "pass.max_robots",
             format!("must be 1..=32, is {}", p.max_robots),
         );
-        check(p.margin >= 0.0, "pass.margin", format!("must be >= 0, is {}", p.margin));
+        check(
+            p.margin >= 0.0,
+            "pass.margin",
+            format!("must be >= 0, is {}", p.margin),
+        );
         let t = &self.tracker;
         for (key, v) in [
             ("tracker.max_clock_skew", t.max_clock_skew),
@@ -947,10 +989,16 @@ impl Config {
             ("tracker.robot_pos_noise", t.robot_pos_noise as f64),
             ("tracker.robot_angle_noise", t.robot_angle_noise as f64),
             ("tracker.robot_acc_noise", t.robot_acc_noise as f64),
-            ("tracker.robot_angular_acc_noise", t.robot_angular_acc_noise as f64),
+            (
+                "tracker.robot_angular_acc_noise",
+                t.robot_angular_acc_noise as f64,
+            ),
             ("tracker.ball_pos_noise", t.ball_pos_noise as f64),
             ("tracker.ball_acc_noise", t.ball_acc_noise as f64),
-            ("tracker.ball_acc_noise_near_robot", t.ball_acc_noise_near_robot as f64),
+            (
+                "tracker.ball_acc_noise_near_robot",
+                t.ball_acc_noise_near_robot as f64,
+            ),
             ("tracker.gate_sigmas", t.gate_sigmas as f64),
             ("tracker.robot_gate_min", t.robot_gate_min as f64),
             ("tracker.ball_gate_min", t.ball_gate_min as f64),
@@ -958,26 +1006,44 @@ impl Config {
             ("tracker.kick_robot_distance", t.kick_robot_distance as f64),
             ("tracker.kick_fit_tolerance", t.kick_fit_tolerance as f64),
             ("tracker.chip_min_height", t.chip_min_height as f64),
-            ("game.ball_moved_distance", self.game.ball_moved_distance as f64),
+            (
+                "game.ball_moved_distance",
+                self.game.ball_moved_distance as f64,
+            ),
             ("game.free_kick_time", self.game.free_kick_time),
             ("game.kickoff_time", self.game.kickoff_time),
             ("game.stop_max_speed", self.game.stop_max_speed as f64),
-            ("game.stop_ball_distance", self.game.stop_ball_distance as f64),
+            (
+                "game.stop_ball_distance",
+                self.game.stop_ball_distance as f64,
+            ),
         ] {
-            check(v.is_finite() && v > 0.0, key, format!("must be a positive number, is {v}"));
+            check(
+                v.is_finite() && v > 0.0,
+                key,
+                format!("must be a positive number, is {v}"),
+            );
         }
         check(
             t.vision_latency.is_finite() && (0.0..1.0).contains(&t.vision_latency),
             "tracker.vision_latency",
             format!("must be in [0, 1) s, is {}", t.vision_latency),
         );
-        check(t.field_margin >= 0.0, "tracker.field_margin", format!("must be >= 0, is {}", t.field_margin));
+        check(
+            t.field_margin >= 0.0,
+            "tracker.field_margin",
+            format!("must be >= 0, is {}", t.field_margin),
+        );
         check(
             (0.0..=1.0).contains(&t.min_confidence),
             "tracker.min_confidence",
             format!("must be in [0, 1], is {}", t.min_confidence),
         );
-        check(t.reinit_after >= 1, "tracker.reinit_after", "must be >= 1".into());
+        check(
+            t.reinit_after >= 1,
+            "tracker.reinit_after",
+            "must be >= 1".into(),
+        );
         check(
             (3..=20).contains(&t.kick_fit_samples),
             "tracker.kick_fit_samples",

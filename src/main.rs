@@ -134,7 +134,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if let Some(c) = color {
                 config.team.color = c;
             }
-            let runtime = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
+            let runtime = tokio::runtime::Builder::new_multi_thread()
+                .enable_all()
+                .build()?;
             runtime.block_on(async {
                 tokio::select! {
                     r = tikitaka::live::run(config, seconds) => r,
@@ -147,9 +149,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,
-        Command::Track { file, json, normalized } => {
-            tikitaka::cli::track::run(&file, json, normalized, &config)?
-        }
+        Command::Track {
+            file,
+            json,
+            normalized,
+        } => tikitaka::cli::track::run(&file, json, normalized, &config)?,
         Command::Sweep(a) => {
             use tikitaka::config::SweepBackend as B;
             let backend = a.backend.as_deref().map(|b| match b {

@@ -32,7 +32,12 @@ impl Scenario {
         }
         world.teleport_ball(ball, ball_vel);
         let steps_per_tick = config.sim.step_hz / config.sim.tick_hz;
-        Self { world, team: Team::new(&config), events: Vec::new(), steps_per_tick }
+        Self {
+            world,
+            team: Team::new(&config),
+            events: Vec::new(),
+            steps_per_tick,
+        }
     }
 
     /// One team tick and the physics steps until the next.
@@ -43,12 +48,18 @@ impl Scenario {
         for _ in 0..self.steps_per_tick {
             self.world.step();
             let t = self.world.time;
-            self.events.extend(self.world.take_events().into_iter().map(|e| (t, e)));
+            self.events
+                .extend(self.world.take_events().into_iter().map(|e| (t, e)));
         }
     }
 
     /// Ticks until `done` holds or `seconds` pass; returns the time it took.
-    fn run_until(&mut self, ctx: &Context, seconds: f64, mut done: impl FnMut(&Self) -> bool) -> Option<f64> {
+    fn run_until(
+        &mut self,
+        ctx: &Context,
+        seconds: f64,
+        mut done: impl FnMut(&Self) -> bool,
+    ) -> Option<f64> {
         let start = self.world.time;
         while self.world.time - start < seconds {
             self.tick(ctx);
@@ -66,14 +77,22 @@ impl Scenario {
 }
 
 fn ctx(situation: Situation) -> Context {
-    Context { situation, goalie: 9, max_robots: 11 }
+    Context {
+        situation,
+        goalie: 9,
+        max_robots: 11,
+    }
 }
 
 #[test]
 fn a_pass_between_two_free_robots_is_completed() {
     // Ball deep in our half (no shot from there), a free teammate ahead, one opponent far away.
     let mut s = Scenario::new(
-        &[(9, Vec2::new(-5.8, 0.0)), (1, Vec2::new(-3.4, 0.0)), (2, Vec2::new(-0.5, 2.0))],
+        &[
+            (9, Vec2::new(-5.8, 0.0)),
+            (1, Vec2::new(-3.4, 0.0)),
+            (2, Vec2::new(-0.5, 2.0)),
+        ],
         &[(0, Vec2::new(5.8, 0.0))],
         Vec2::new(-3.0, 0.0),
         Vec2::zeros(),
@@ -84,15 +103,32 @@ fn a_pass_between_two_free_robots_is_completed() {
         kicked
             && s.events.iter().any(|(_, e)| matches!(e, WorldEvent::Touch { team: TeamColor::Blue, id, .. } if *id != 1))
     });
-    assert!(received.is_some(), "no completed pass; events: {:?}", s.events.iter().take(20).collect::<Vec<_>>());
-    assert!(!s.events.iter().any(|(_, e)| matches!(e, WorldEvent::Touch { team: TeamColor::Yellow, .. })));
+    assert!(
+        received.is_some(),
+        "no completed pass; events: {:?}",
+        s.events.iter().take(20).collect::<Vec<_>>()
+    );
+    assert!(!s.events.iter().any(|(_, e)| matches!(
+        e,
+        WorldEvent::Touch {
+            team: TeamColor::Yellow,
+            ..
+        }
+    )));
 }
 
 #[test]
 fn stop_is_obeyed_within_one_second() {
-    let blue: Vec<(u32, Vec2)> =
-        (1..=5).map(|i| (i, Vec2::new(-2.0 + 0.5 * i as f32, -1.0))).chain([(9, Vec2::new(-5.8, 0.0))]).collect();
-    let mut s = Scenario::new(&blue, &[(0, Vec2::new(5.8, 0.0))], Vec2::new(0.0, 0.0), Vec2::zeros());
+    let blue: Vec<(u32, Vec2)> = (1..=5)
+        .map(|i| (i, Vec2::new(-2.0 + 0.5 * i as f32, -1.0)))
+        .chain([(9, Vec2::new(-5.8, 0.0))])
+        .collect();
+    let mut s = Scenario::new(
+        &blue,
+        &[(0, Vec2::new(5.8, 0.0))],
+        Vec2::new(0.0, 0.0),
+        Vec2::zeros(),
+    );
     // Everyone rushes around the ball in play, then the referee says STOP.
     s.run_until(&ctx(Situation::Running), 1.0, |_| false);
     let stop = ctx(Situation::Stop);
@@ -101,8 +137,18 @@ fn stop_is_obeyed_within_one_second() {
         for _ in 0..60 {
             s.tick(&stop);
             let ball = s.world.ball.pos;
-            for r in s.world.robots.iter().filter(|r| r.present && r.team == TeamColor::Blue) {
-                assert!(r.vel.norm() <= 1.5, "robot {} at {:.2} m/s in STOP (s {second})", r.id, r.vel.norm());
+            for r in s
+                .world
+                .robots
+                .iter()
+                .filter(|r| r.present && r.team == TeamColor::Blue)
+            {
+                assert!(
+                    r.vel.norm() <= 1.5,
+                    "robot {} at {:.2} m/s in STOP (s {second})",
+                    r.id,
+                    r.vel.norm()
+                );
                 assert!(
                     (r.pos - ball).norm() >= 0.5,
                     "robot {} {:.2} m from the ball in STOP",
@@ -120,7 +166,11 @@ fn ball_placement_succeeds_within_30_s_from_3_m() {
     let ball = Vec2::new(0.0, 0.0);
     assert!(((target - ball).norm() - 3.0).abs() < 0.1);
     let mut s = Scenario::new(
-        &[(9, Vec2::new(-5.8, 0.0)), (1, Vec2::new(-1.0, -1.0)), (2, Vec2::new(-2.0, 1.0))],
+        &[
+            (9, Vec2::new(-5.8, 0.0)),
+            (1, Vec2::new(-1.0, -1.0)),
+            (2, Vec2::new(-2.0, 1.0)),
+        ],
         &[],
         ball,
         Vec2::zeros(),
@@ -136,7 +186,11 @@ fn ball_placement_succeeds_within_30_s_from_3_m() {
             .all(|r| (r.pos - b.pos).norm() > 0.05 + 0.09);
         (b.pos - target).norm() < 0.15 && b.vel.norm() < 0.05 && clear
     });
-    assert!(took.is_some(), "ball at {:?}, target {target:?}", s.world.ball.pos);
+    assert!(
+        took.is_some(),
+        "ball at {:?}, target {target:?}",
+        s.world.ball.pos
+    );
 }
 
 #[test]
@@ -144,7 +198,12 @@ fn the_keeper_stops_a_straight_shot_at_4_m_s() {
     let start = Vec2::new(-2.0, 0.3);
     let aim = Vec2::new(-6.0, 0.2);
     let vel = (aim - start).normalize() * 4.0;
-    let mut s = Scenario::new(&[(9, Vec2::new(-5.7, -0.4))], &[(3, Vec2::new(-1.0, 2.0))], start, vel);
+    let mut s = Scenario::new(
+        &[(9, Vec2::new(-5.7, -0.4))],
+        &[(3, Vec2::new(-1.0, 2.0))],
+        start,
+        vel,
+    );
     let running = ctx(Situation::Running);
     let goal = s.run_until(&running, 3.0, |s| {
         let b = s.world.ball.pos;
@@ -152,7 +211,13 @@ fn the_keeper_stops_a_straight_shot_at_4_m_s() {
     });
     assert!(goal.is_none(), "the shot went in");
     assert!(
-        s.events.iter().any(|(_, e)| matches!(e, WorldEvent::Touch { team: TeamColor::Blue, id: 9 })),
+        s.events.iter().any(|(_, e)| matches!(
+            e,
+            WorldEvent::Touch {
+                team: TeamColor::Blue,
+                id: 9
+            }
+        )),
         "the keeper never touched the ball"
     );
 }
@@ -160,16 +225,24 @@ fn the_keeper_stops_a_straight_shot_at_4_m_s() {
 #[test]
 fn a_penalty_is_scored_against_an_idle_keeper() {
     let config = Config::builtin().unwrap();
-    let mark = Vec2::new(config.field.length / 2.0 - config.field.penalty_mark_distance, 0.0);
+    let mark = Vec2::new(
+        config.field.length / 2.0 - config.field.penalty_mark_distance,
+        0.0,
+    );
     let mut s = Scenario::new(
         &[(9, Vec2::new(-5.8, 0.0)), (1, mark - Vec2::new(0.6, 0.3))],
         &[(0, Vec2::new(5.95, 0.0))],
         mark,
         Vec2::zeros(),
     );
-    s.run_until(&ctx(Situation::PenaltyPrepare { ours: true }), 2.0, |_| false);
+    s.run_until(&ctx(Situation::PenaltyPrepare { ours: true }), 2.0, |_| {
+        false
+    });
     let kicker = s.robot(TeamColor::Blue, 1).pos;
-    assert!((kicker - mark).norm() < 0.5, "kicker not at the ball: {kicker:?}");
+    assert!(
+        (kicker - mark).norm() < 0.5,
+        "kicker not at the ball: {kicker:?}"
+    );
     let scored = s.run_until(&ctx(Situation::Penalty { ours: true }), 8.0, |s| {
         let b = s.world.ball.pos;
         b.x > config.field.length / 2.0 && b.y.abs() < config.field.goal_width / 2.0

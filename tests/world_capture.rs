@@ -8,8 +8,14 @@ use tikitaka::geometry::Vec2;
 use tikitaka::world::kick::RobotKey;
 use tikitaka::world::{Frame, Tracker, World};
 
-const CAPTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/grsim/vision_10s.bin");
-const TRUTH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/grsim/vision_10s.json");
+const CAPTURE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../shared/data/grsim/vision_10s.bin"
+);
+const TRUTH: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../shared/data/grsim/vision_10s.json"
+);
 
 /// One merged frame: capture time, first receive time, the world after it.
 struct Merged {
@@ -34,7 +40,11 @@ fn run() -> (Vec<Merged>, Tracker, Vec<tikitaka::world::KickEvent>) {
         let Some(d) = &p.detection else { continue };
         if let Some((t, r)) = current {
             if d.t_capture > t + 1e-4 {
-                out.push(Merged { t_capture: t, receive: r, world: tracker.world_at(t, &frame) });
+                out.push(Merged {
+                    t_capture: t,
+                    receive: r,
+                    world: tracker.world_at(t, &frame),
+                });
                 kicks.extend(tracker.take_kicks());
                 current = None;
             }
@@ -45,7 +55,11 @@ fn run() -> (Vec<Merged>, Tracker, Vec<tikitaka::world::KickEvent>) {
         }
     }
     if let Some((t, r)) = current {
-        out.push(Merged { t_capture: t, receive: r, world: tracker.world_at(t, &frame) });
+        out.push(Merged {
+            t_capture: t,
+            receive: r,
+            world: tracker.world_at(t, &frame),
+        });
         kicks.extend(tracker.take_kicks());
     }
     (out, tracker, kicks)
@@ -64,7 +78,10 @@ fn xy(v: &serde_json::Value) -> Vec2 {
 /// positions match to < 1 mm; simulated time runs ~2 % slower than the wall clock).
 fn frame_at(frames: &[Merged], t_s: f64) -> &Merged {
     let r0 = frames[0].receive;
-    frames.iter().find(|f| f.receive - r0 >= t_s - 1e-6).expect("frame for timeline entry")
+    frames
+        .iter()
+        .find(|f| f.receive - r0 >= t_s - 1e-6)
+        .expect("frame for timeline entry")
 }
 
 /// Scripted speeds (m/s) where the motion is steady; `None` while a robot accelerates.
@@ -98,21 +115,35 @@ fn robots_and_rolling_ball_match_the_timeline() {
         let t = e["t_s"].as_f64().unwrap();
         let f = frame_at(&frames, t);
         let w = &f.world;
-        for (key, robot) in
-            [("blue0", w.our_robot(0)), ("blue1", w.our_robot(1)), ("yellow0", w.their_robot(0))]
-        {
+        for (key, robot) in [
+            ("blue0", w.our_robot(0)),
+            ("blue1", w.our_robot(1)),
+            ("yellow0", w.their_robot(0)),
+        ] {
             let r = robot.unwrap_or_else(|| panic!("{key} tracked at {t}"));
             let want = xy(&e[key]);
             let err = (r.pos - want).norm();
-            assert!(err <= 0.02, "{key} at t={t}: {:?} vs {want:?}: {err:.4} m", r.pos);
+            assert!(
+                err <= 0.02,
+                "{key} at t={t}: {:?} vs {want:?}: {err:.4} m",
+                r.pos
+            );
             worst[0] = worst[0].max(err);
             checked.0 += 1;
             let heading = e[key][2].as_f64().unwrap() as f32;
             let d = tikitaka::world::frame::wrap_angle(r.orientation - heading).abs();
-            assert!(d <= 0.02, "{key} heading at t={t}: {} vs {heading}", r.orientation);
+            assert!(
+                d <= 0.02,
+                "{key} heading at t={t}: {} vs {heading}",
+                r.orientation
+            );
             if let Some(speed) = scripted_speed(key, t) {
                 let err = (r.vel.norm() - speed).abs();
-                assert!(err <= 0.1, "{key} at t={t}: speed {} vs {speed}", r.vel.norm());
+                assert!(
+                    err <= 0.1,
+                    "{key} at t={t}: speed {} vs {speed}",
+                    r.vel.norm()
+                );
                 worst[1] = worst[1].max(err);
                 checked.1 += 1;
             }
@@ -123,11 +154,19 @@ fn robots_and_rolling_ball_match_the_timeline() {
         let want = xy(&e["ball"]);
         if rolling {
             let err = (b.pos - want).norm();
-            assert!(err <= 0.02, "ball at t={t}: {:?} vs {want:?}: {err:.4} m", b.pos);
+            assert!(
+                err <= 0.02,
+                "ball at t={t}: {:?} vs {want:?}: {err:.4} m",
+                b.pos
+            );
             worst[2] = worst[2].max(err);
             let speed = e["ball_speed_mps"].as_f64().unwrap() as f32;
             let err = (b.vel.norm() - speed).abs();
-            assert!(err <= 0.1, "ball at t={t}: speed {} vs {speed}", b.vel.norm());
+            assert!(
+                err <= 0.1,
+                "ball at t={t}: speed {} vs {speed}",
+                b.vel.norm()
+            );
             worst[3] = worst[3].max(err);
             assert!(!b.sliding, "rolling at {t}");
             checked.2 += 1;
@@ -136,7 +175,10 @@ fn robots_and_rolling_ball_match_the_timeline() {
             checked.3 += 1;
         }
     }
-    assert!(checked.0 == 63 && checked.1 >= 40 && checked.2 == 10 && checked.3 >= 6, "{checked:?}");
+    assert!(
+        checked.0 == 63 && checked.1 >= 40 && checked.2 == 10 && checked.3 >= 6,
+        "{checked:?}"
+    );
     eprintln!(
         "worst errors: robot position {:.4} m, robot speed {:.4} m/s, ball position {:.4} m, ball speed {:.4} m/s",
         worst[0], worst[1], worst[2], worst[3]
@@ -156,19 +198,31 @@ fn kick_of_blue_2_is_detected_with_its_speed() {
         let f = frames
             .iter()
             .min_by(|a, b| {
-                (a.t_capture - t_capture).abs().total_cmp(&(b.t_capture - t_capture).abs())
+                (a.t_capture - t_capture)
+                    .abs()
+                    .total_cmp(&(b.t_capture - t_capture).abs())
             })
             .unwrap();
         f.receive - r0 + (t_capture - f.t_capture)
     };
     let blue2: Vec<_> = kicks
         .iter()
-        .filter(|k| k.kicker == Some(RobotKey { color: TeamColor::Blue, id: 2 }))
+        .filter(|k| {
+            k.kicker
+                == Some(RobotKey {
+                    color: TeamColor::Blue,
+                    id: 2,
+                })
+        })
         .collect();
     assert_eq!(blue2.len(), 1, "exactly one kick by blue 2: {kicks:#?}");
     let k = blue2[0];
     let t = wall(k.time);
-    assert!((t - 7.267).abs() < 0.05, "kick at {t} (wall) / {} (capture)", k.time);
+    assert!(
+        (t - 7.267).abs() < 0.05,
+        "kick at {t} (wall) / {} (capture)",
+        k.time
+    );
     assert!((k.speed - 2.73).abs() <= 0.3, "kick speed {}", k.speed);
     assert!(k.direction.abs() < 0.05, "kicked along +x: {}", k.direction);
     assert!(!k.chip);
@@ -177,7 +231,10 @@ fn kick_of_blue_2_is_detected_with_its_speed() {
         k.speed, k.direction
     );
     // The ball teleported with 3.06 m/s at 1.0 s is a kick without a kicker.
-    let first = kicks.iter().find(|k| (wall(k.time) - 1.0).abs() < 0.05).expect("teleport kick");
+    let first = kicks
+        .iter()
+        .find(|k| (wall(k.time) - 1.0).abs() < 0.05)
+        .expect("teleport kick");
     assert!(first.kicker.is_none());
     assert!((first.speed - 3.06).abs() < 0.3, "{}", first.speed);
     assert_eq!(kicks.len(), 2, "{kicks:#?}");

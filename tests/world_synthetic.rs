@@ -62,7 +62,9 @@ fn detection(rng: &mut impl Rng, p: Vec2, heading: f32, id: u32) -> SslDetection
         robot_id: Some(id),
         x: (p.x + sigma * gauss(rng)) * 1000.0,
         y: (p.y + sigma * gauss(rng)) * 1000.0,
-        orientation: Some(tikitaka::world::frame::wrap_angle(heading + 0.01 * gauss(rng))),
+        orientation: Some(tikitaka::world::frame::wrap_angle(
+            heading + 0.01 * gauss(rng),
+        )),
         pixel_x: 0.0,
         pixel_y: 0.0,
         height: None,
@@ -164,8 +166,14 @@ fn noisy_lossy_reordered_cameras_keep_the_error_bounds_without_resets() {
     assert!(worst_pos <= 0.02, "robot position error {worst_pos}");
     assert!(rms_speed <= 0.1, "robot speed error rms {rms_speed}");
     assert!(worst_speed <= 0.3, "robot speed error {worst_speed}");
-    assert!(worst_ball_pos <= 0.02, "ball position error {worst_ball_pos}");
-    assert!(worst_ball_speed <= 0.2, "ball speed error {worst_ball_speed}");
+    assert!(
+        worst_ball_pos <= 0.02,
+        "ball position error {worst_ball_pos}"
+    );
+    assert!(
+        worst_ball_speed <= 0.2,
+        "ball speed error {worst_ball_speed}"
+    );
     let s = tracker.stats();
     assert_eq!(s.robots_started, 2, "no robot filter restarted: {s:?}");
     assert_eq!(s.balls_started, 1, "no ball filter restarted: {s:?}");
@@ -176,5 +184,9 @@ fn noisy_lossy_reordered_cameras_keep_the_error_bounds_without_resets() {
     let kicks = tracker.take_kicks();
     assert_eq!(kicks.len(), 1, "{kicks:#?}");
     assert!((kicks[0].speed - 4.08).abs() < 0.3, "{:?}", kicks[0]);
-    assert!((kicks[0].time - (100.0 + KICK_T)).abs() < 0.03, "{:?}", kicks[0]);
+    assert!(
+        (kicks[0].time - (100.0 + KICK_T)).abs() < 0.03,
+        "{:?}",
+        kicks[0]
+    );
 }

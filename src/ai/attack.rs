@@ -72,7 +72,9 @@ pub fn decide(
     let goal_dist = (world.field.their_goal() - from).norm();
     let shot = best_shot(world, from, Some(leader.id));
     if let Some((point, angle)) = shot
-        && ((goal_dist < 4.5 && angle > 0.07) || (goal_dist < 6.5 && angle > 0.14) || (goal_dist < 2.5 && angle > 0.035))
+        && ((goal_dist < 4.5 && angle > 0.07)
+            || (goal_dist < 6.5 && angle > 0.14)
+            || (goal_dist < 2.5 && angle > 0.035))
     {
         return Decision::Shoot {
             point,

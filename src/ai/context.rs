@@ -18,7 +18,10 @@ impl Context {
             GameState::Penalty(o) => Situation::Penalty { ours: ours(o) },
             GameState::FreeKick(o) => Situation::FreeKick { ours: ours(o) },
             GameState::BallPlacement(o) => match game.designated_position {
-                Some(target) => Situation::Placement { ours: ours(o), target },
+                Some(target) => Situation::Placement {
+                    ours: ours(o),
+                    target,
+                },
                 // A placement without a target cannot be done: behave as in STOP.
                 None => Situation::Stop,
             },
@@ -33,6 +36,10 @@ impl Context {
 
     /// No referee: free play (tests, the field without a game controller).
     pub fn free_play(config: &Config) -> Self {
-        Context { situation: Situation::Running, goalie: 0, max_robots: config.field.max_robots as usize }
+        Context {
+            situation: Situation::Running,
+            goalie: 0,
+            max_robots: config.field.max_robots as usize,
+        }
     }
 }

@@ -112,7 +112,9 @@ impl Team {
             match crate::score::from_config(config) {
                 Ok(s) => Some(Box::new(crate::score::team::ScorerAdapter(s))),
                 Err(e) => {
-                    tracing::warn!("[score] scorer unavailable ({e}); using the team's linear scorer");
+                    tracing::warn!(
+                        "[score] scorer unavailable ({e}); using the team's linear scorer"
+                    );
                     None
                 }
             };
@@ -133,7 +135,9 @@ impl Team {
             set_piece_ball: None,
             held: None,
             roles: Vec::new(),
-            trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT").ok().and_then(|v| v.parse().ok()),
+            trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT")
+                .ok()
+                .and_then(|v| v.parse().ok()),
         }
     }
 
@@ -696,7 +700,10 @@ impl Team {
             self.held = Some((leader.id, d, world.time));
         }
         if self.trace_robot.is_some() {
-            eprintln!("decide t={:.2} leader {} ball ({:.2},{:.2}): {d:?}", world.time, leader.id, ball.pos.x, ball.pos.y);
+            eprintln!(
+                "decide t={:.2} leader {} ball ({:.2},{:.2}): {d:?}",
+                world.time, leader.id, ball.pos.x, ball.pos.y
+            );
         }
         d
     }
@@ -718,10 +725,24 @@ impl Team {
         let from_ball = r.pos - ball.pos;
         if dist < 0.06 && ball.vel.norm() < 0.2 {
             // Done: release and step back, well clear (a force start needs 0.5 m).
-            let dir = if from_ball.norm() > 1e-3 { from_ball.normalize() } else { Vec2::new(-1.0, 0.0) };
+            let dir = if from_ball.norm() > 1e-3 {
+                from_ball.normalize()
+            } else {
+                Vec2::new(-1.0, 0.0)
+            };
             let mut o = obs.to_vec();
-            o.push(Obstacle::Circle { center: ball.pos, radius: 0.1 });
-            return skills::go_to(skill, r, ball.pos + dir * 0.7, angle_of(-dir), &o, &skill.limits);
+            o.push(Obstacle::Circle {
+                center: ball.pos,
+                radius: 0.1,
+            });
+            return skills::go_to(
+                skill,
+                r,
+                ball.pos + dir * 0.7,
+                angle_of(-dir),
+                &o,
+                &skill.limits,
+            );
         }
         let side = if dist > 0.05 {
             to_target / dist
@@ -748,7 +769,10 @@ impl Team {
         };
         let mut o: Vec<Obstacle> = obs.to_vec();
         if !holding && !(from_ball.dot(&side) > 0.0 && lateral < 0.03) {
-            o.push(Obstacle::Circle { center: ball.pos, radius: 0.1 });
+            o.push(Obstacle::Circle {
+                center: ball.pos,
+                radius: 0.1,
+            });
         }
         let mut cmd = skills::go_to(skill, r, goal, face, &o, &limits);
         cmd.dribbler = 1.0;

@@ -201,8 +201,18 @@ pub fn move_to(
         .filter(|o| o.contains(pos, limits.clearance * 0.5))
         .min_by_key(|o| !matches!(o, Obstacle::Rect { .. }));
     if let Some(o) = inside {
-        let out = legal_goal(o.push_out(pos, limits.clearance), obstacles, field, limits.clearance);
-        return keep_out_of_areas(pos, velocity_along(pos, vel, out, limits, 0.0), obstacles, limits);
+        let out = legal_goal(
+            o.push_out(pos, limits.clearance),
+            obstacles,
+            field,
+            limits.clearance,
+        );
+        return keep_out_of_areas(
+            pos,
+            velocity_along(pos, vel, out, limits, 0.0),
+            obstacles,
+            limits,
+        );
     }
     let v = free_or_around(pos, vel, goal, obstacles, field, limits);
     keep_out_of_areas(pos, v, obstacles, limits)
@@ -223,11 +233,7 @@ fn keep_out_of_areas(pos: Vec2, v: Vec2, obstacles: &[Obstacle], limits: &MoveLi
     let (mut lo, mut hi) = (0.0f32, 1.0f32);
     for _ in 0..10 {
         let mid = 0.5 * (lo + hi);
-        if enters(v * mid) {
-            hi = mid
-        } else {
-            lo = mid
-        }
+        if enters(v * mid) { hi = mid } else { lo = mid }
     }
     v * lo
 }
@@ -280,7 +286,13 @@ fn free_or_around(
 }
 
 /// Whether the bang-bang trajectory from (`pos`, `vel`) to `goal` stays out of every obstacle.
-fn trajectory_is_clear(pos: Vec2, vel: Vec2, goal: Vec2, obstacles: &[Obstacle], limits: &MoveLimits) -> bool {
+fn trajectory_is_clear(
+    pos: Vec2,
+    vel: Vec2,
+    goal: Vec2,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+) -> bool {
     if obstacles.is_empty() || vel.norm() < 0.2 {
         return true;
     }
@@ -288,7 +300,9 @@ fn trajectory_is_clear(pos: Vec2, vel: Vec2, goal: Vec2, obstacles: &[Obstacle],
     let n = 12;
     (1..=n).all(|i| {
         let p = traj.pos(traj.duration() * i as f32 / n as f32);
-        !obstacles.iter().any(|o| o.contains(p, limits.clearance * 0.5))
+        !obstacles
+            .iter()
+            .any(|o| o.contains(p, limits.clearance * 0.5))
     })
 }
 

@@ -20,7 +20,11 @@ impl SimTeam {
     pub fn new(color: TeamColor, config: &Config) -> Self {
         let mut config = config.clone();
         config.team.color = color;
-        Self { team: Team::new(&config), game: GameTracker::new(&config), name: "ai".into() }
+        Self {
+            team: Team::new(&config),
+            game: GameTracker::new(&config),
+            name: "ai".into(),
+        }
     }
 }
 

@@ -47,9 +47,11 @@ impl CacopScorer for TeamScorer {
                 let features = &c.features;
                 let progress = p.x - self.ball.x;
                 let open = features.open_angle * std::f32::consts::PI;
-                let near_touch = (f.half_width - p.y.abs()) < 0.5 || (f.half_length - p.x.abs()) < 0.4;
+                let near_touch =
+                    (f.half_width - p.y.abs()) < 0.5 || (f.half_length - p.x.abs()) < 0.4;
                 let near_own_goal = p.x < -f.half_length + f.defense_depth + 1.0;
-                0.8 * progress + 5.0 * open + 1.0 * features.time_margin - 0.3 * c.time
+                0.8 * progress + 5.0 * open + 1.0 * features.time_margin
+                    - 0.3 * c.time
                     - if near_touch { 1.0 } else { 0.0 }
                     - if near_own_goal { 2.0 } else { 0.0 }
                     - 0.3 * features.chip
@@ -113,7 +115,10 @@ impl PassPlanner for SweepPassPlanner {
         if playable.is_empty() {
             return None;
         }
-        let mut team_scorer = TeamScorer { field: world.field, ball: origin };
+        let mut team_scorer = TeamScorer {
+            field: world.field,
+            ball: origin,
+        };
         let scores = match self.scorer.as_mut() {
             Some(s) => s.score(&playable),
             None => team_scorer.score(&playable),

@@ -86,7 +86,11 @@ pub fn run_tracker(
     let mut game = GameTracker::new(config);
     let mut instant: Option<f64> = None;
     let frame_of = |g: &GameTracker| {
-        if normalized { g.frame() } else { Frame::new(config.team.color, false) }
+        if normalized {
+            g.frame()
+        } else {
+            Frame::new(config.team.color, false)
+        }
     };
     for input in inputs {
         match input {
@@ -155,7 +159,9 @@ pub fn frame_json(w: &World, frame: &Frame, t0: f64) -> serde_json::Value {
 /// JSON of one kick (keys documented in docs/world.md).
 pub fn kick_json(k: &KickEvent, t0: f64) -> serde_json::Value {
     use serde_json::json;
-    let kicker = k.kicker.map(|r| json!({"team": team_name(r.color), "id": r.id}));
+    let kicker = k
+        .kicker
+        .map(|r| json!({"team": team_name(r.color), "id": r.id}));
     json!({"type": "kick", "t": k.time, "t_rel": k.time - t0, "kicker": kicker,
            "x": k.pos.x, "y": k.pos.y, "vx": k.vel.x, "vy": k.vel.y, "speed": k.speed,
            "direction": k.direction, "chip": k.chip})
@@ -221,7 +227,12 @@ fn frame_text(w: &World, frame: &Frame, t0: f64) -> String {
         None => s.push_str(" ball=lost"),
     }
     let (ours, theirs) = (team_name(frame.color), team_name(frame.color.other()));
-    for (team, r) in w.ours.iter().map(|r| (ours, r)).chain(w.theirs.iter().map(|r| (theirs, r))) {
+    for (team, r) in w
+        .ours
+        .iter()
+        .map(|r| (ours, r))
+        .chain(w.theirs.iter().map(|r| (theirs, r)))
+    {
         let _ = write!(
             s,
             " | {} {} ({:.3},{:.3}) v=({:.2},{:.2}) th={:.2} w={:.2}",
@@ -232,8 +243,9 @@ fn frame_text(w: &World, frame: &Frame, t0: f64) -> String {
 }
 
 fn kick_text(k: &KickEvent, t0: f64) -> String {
-    let kicker =
-        k.kicker.map_or("unknown".to_string(), |r| format!("{} {}", team_name(r.color), r.id));
+    let kicker = k.kicker.map_or("unknown".to_string(), |r| {
+        format!("{} {}", team_name(r.color), r.id)
+    });
     format!(
         "KICK t={:.3} kicker={} at=({:.3},{:.3}) speed={:.2} direction={:.3}{}",
         k.time - t0,

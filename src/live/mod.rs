@@ -22,7 +22,9 @@ use tokio::sync::mpsc;
 
 /// Seconds since the Unix epoch: the receive clock of the tracker.
 pub fn unix_now() -> f64 {
-    SystemTime::now().duration_since(UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64())
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
 }
 
 /// What the receiving tasks forward.
@@ -93,8 +95,20 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
     let (tx, mut rx) = mpsc::channel::<Input>(1024);
     let vision_counters = std::sync::Arc::new(std::sync::Mutex::new(Counters::default()));
     let referee_counters = std::sync::Arc::new(std::sync::Mutex::new(Counters::default()));
-    spawn_receiver(vision_ep, decode_vision, Input::Vision, tx.clone(), vision_counters.clone())?;
-    spawn_receiver(referee_ep, decode_referee, |r, _| Input::Referee(r), tx, referee_counters.clone())?;
+    spawn_receiver(
+        vision_ep,
+        decode_vision,
+        Input::Vision,
+        tx.clone(),
+        vision_counters.clone(),
+    )?;
+    spawn_receiver(
+        referee_ep,
+        decode_referee,
+        |r, _| Input::Referee(r),
+        tx,
+        referee_counters.clone(),
+    )?;
 
     let mut tracker = Tracker::new(&config);
     let mut game = GameTracker::new(&config);

@@ -14,9 +14,21 @@ use tokio::net::UdpSocket;
 
 /// One open radio.
 pub enum Radio {
-    GrSim { socket: UdpSocket, encoder: GrSimEncoder, status: Counters },
-    Simulation { ours: UdpSocket, other: UdpSocket, encoder: SimProtoEncoder, feedback: Counters },
-    Serial { port: Box<dyn serialport::SerialPort>, encoder: SerialEncoder },
+    GrSim {
+        socket: UdpSocket,
+        encoder: GrSimEncoder,
+        status: Counters,
+    },
+    Simulation {
+        ours: UdpSocket,
+        other: UdpSocket,
+        encoder: SimProtoEncoder,
+        feedback: Counters,
+    },
+    Serial {
+        port: Box<dyn serialport::SerialPort>,
+        encoder: SerialEncoder,
+    },
     None,
 }
 
@@ -58,7 +70,10 @@ impl Radio {
                     .with_context(|| {
                         format!("opening serial radio {}", config.radio.serial_device)
                     })?;
-                Radio::Serial { port, encoder: SerialEncoder::default() }
+                Radio::Serial {
+                    port,
+                    encoder: SerialEncoder::default(),
+                }
             }
             RadioBackend::None => Radio::None,
         })
@@ -73,10 +88,18 @@ impl Radio {
         orientation: impl Fn(u32) -> Option<f32>,
     ) {
         let result = match self {
-            Radio::GrSim { socket, encoder, .. } => {
-                socket.send(&encoder.encode(commands, now, orientation)).await.map(|_| ())
-            }
-            Radio::Simulation { ours, other, encoder, .. } => {
+            Radio::GrSim {
+                socket, encoder, ..
+            } => socket
+                .send(&encoder.encode(commands, now, orientation))
+                .await
+                .map(|_| ()),
+            Radio::Simulation {
+                ours,
+                other,
+                encoder,
+                ..
+            } => {
                 let a = ours.send(&encoder.encode(commands, now, orientation)).await;
                 let b = other.send(&keep_alive()).await;
                 a.and(b).map(|_| ())

@@ -160,8 +160,20 @@ impl RobotFilter {
         angle_noise: Noise,
     ) -> Self {
         Self {
-            pos: CvFilter::new([pos.x as f64, pos.y as f64], [0.0; 2], time, pos_noise.meas, 1.0),
-            angle: CvFilter::new([angle.unwrap_or(0.0) as f64], [0.0], time, angle_noise.meas, 2.0),
+            pos: CvFilter::new(
+                [pos.x as f64, pos.y as f64],
+                [0.0; 2],
+                time,
+                pos_noise.meas,
+                1.0,
+            ),
+            angle: CvFilter::new(
+                [angle.unwrap_or(0.0) as f64],
+                [0.0],
+                time,
+                angle_noise.meas,
+                2.0,
+            ),
             has_angle: angle.is_some(),
         }
     }
@@ -228,7 +240,13 @@ pub struct BallFilter {
 impl BallFilter {
     pub fn new(pos: Vec2, time: f64, meas_sigma: f64) -> Self {
         Self {
-            kf: CvFilter::new([pos.x as f64, pos.y as f64], [0.0; 2], time, meas_sigma, 1.0),
+            kf: CvFilter::new(
+                [pos.x as f64, pos.y as f64],
+                [0.0; 2],
+                time,
+                meas_sigma,
+                1.0,
+            ),
             sliding: false,
             switch_speed: 0.0,
             z: 0.0,
@@ -250,7 +268,11 @@ impl BallFilter {
     /// The ball model from the current state: sliding down to `switch_speed`, or rolling.
     pub fn model(&self, params: &BallParams) -> StraightBall {
         let v = self.vel();
-        let switch = if self.sliding { self.switch_speed } else { v.norm() };
+        let switch = if self.sliding {
+            self.switch_speed
+        } else {
+            v.norm()
+        };
         StraightBall::with_switch_speed(params, self.pos(), v, switch)
     }
 
@@ -347,12 +369,18 @@ mod tests {
         f.update_late([0.95], 1e-6, 0.05);
         assert!((f.mean[0] - before).norm() < 1e-6);
         f.update_late([0.90], 1e-6, 0.05);
-        assert!(f.pos(0) < 1.0, "a late measurement behind the estimate pulls it back");
+        assert!(
+            f.pos(0) < 1.0,
+            "a late measurement behind the estimate pulls it back"
+        );
     }
 
     #[test]
     fn angles_unwrap_across_pi() {
-        let n = Noise { meas: 0.01, acc: 50.0 };
+        let n = Noise {
+            meas: 0.01,
+            acc: 50.0,
+        };
         let mut r = RobotFilter::new(Vec2::zeros(), Some(3.0), 0.0, n, n);
         let mut a = 3.0f32;
         for k in 1..=60 {
@@ -370,12 +398,25 @@ mod tests {
     fn ball_prediction_follows_the_two_phase_model() {
         let params = BallParams::default();
         let mut b = BallFilter::new(Vec2::zeros(), 0.0, 0.003);
-        b.restart(&params, Vec2::zeros(), Vec2::new(3.0, 0.0), 0.0, true, 3.0, 0.003);
+        b.restart(
+            &params,
+            Vec2::zeros(),
+            Vec2::new(3.0, 0.0),
+            0.0,
+            true,
+            3.0,
+            0.003,
+        );
         let truth = StraightBall::kicked(&params, Vec2::zeros(), Vec2::new(3.0, 0.0));
         for k in 1..=120 {
             b.predict(&params, k as f64 / 60.0, 1.0);
         }
-        assert!((b.pos() - truth.pos(2.0)).norm() < 1e-3, "{:?} {:?}", b.pos(), truth.pos(2.0));
+        assert!(
+            (b.pos() - truth.pos(2.0)).norm() < 1e-3,
+            "{:?} {:?}",
+            b.pos(),
+            truth.pos(2.0)
+        );
         assert!((b.vel() - truth.vel(2.0)).norm() < 1e-3);
         assert!(!b.sliding);
     }

@@ -57,7 +57,10 @@ impl Frame {
                 None => false,
             },
         };
-        Self { color: team.color, flip }
+        Self {
+            color: team.color,
+            flip,
+        }
     }
 
     fn sign(&self) -> f32 {
@@ -82,7 +85,11 @@ impl Frame {
     }
     /// Vision-frame heading to normalized, in (−π, π].
     pub fn angle_in(&self, a: f32) -> f32 {
-        if self.flip { wrap_angle(a + PI) } else { wrap_angle(a) }
+        if self.flip {
+            wrap_angle(a + PI)
+        } else {
+            wrap_angle(a)
+        }
     }
     /// Normalized heading to the vision frame, in (−π, π].
     pub fn angle_out(&self, a: f32) -> f32 {
@@ -125,7 +132,10 @@ mod tests {
 
     #[test]
     fn side_from_config_or_referee() {
-        let mut team = TeamConfig { color: TeamColor::Blue, side: SideChoice::Referee };
+        let mut team = TeamConfig {
+            color: TeamColor::Blue,
+            side: SideChoice::Referee,
+        };
         assert!(!Frame::resolve(&team, None).flip);
         assert!(Frame::resolve(&team, Some(true)).flip);
         assert!(!Frame::resolve(&team, Some(false)).flip);

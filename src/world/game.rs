@@ -72,7 +72,11 @@ impl TeamState {
             goalkeeper: info.goalkeeper,
             red_cards: info.red_cards,
             yellow_cards: info.yellow_cards,
-            yellow_card_times: info.yellow_card_times.iter().map(|&us| us as f64 * 1e-6).collect(),
+            yellow_card_times: info
+                .yellow_card_times
+                .iter()
+                .map(|&us| us as f64 * 1e-6)
+                .collect(),
             max_allowed_bots: info.max_allowed_bots.unwrap_or(max_robots),
             timeouts_left: info.timeouts,
             timeout_time: info.timeout_time as f64 * 1e-6,
@@ -116,7 +120,11 @@ impl Game {
     /// Before any referee packet: halted, sides from config.
     pub fn new(config: &Config) -> Self {
         let max = config.field.max_robots;
-        let blank = TeamState { max_allowed_bots: max, can_place_ball: true, ..Default::default() };
+        let blank = TeamState {
+            max_allowed_bots: max,
+            can_place_ball: true,
+            ..Default::default()
+        };
         Self {
             state: GameState::Halt,
             stage: Stage::NormalFirstHalfPre,
@@ -140,7 +148,11 @@ impl Game {
 
     /// Normal play without a referee (free play in a simulator, tests).
     pub fn free_play(config: &Config) -> Self {
-        Self { state: GameState::Running, command: Command::ForceStart, ..Self::new(config) }
+        Self {
+            state: GameState::Running,
+            command: Command::ForceStart,
+            ..Self::new(config)
+        }
     }
 
     /// Whether any robot may move at all.
@@ -186,7 +198,10 @@ impl Game {
     /// Whether every robot of ours must keep to its own half and, except our kicker at our
     /// kickoff, out of the centre circle.
     pub fn must_stay_in_own_half(&self) -> bool {
-        matches!(self.state, GameState::KickoffPrepare(_) | GameState::Kickoff(_))
+        matches!(
+            self.state,
+            GameState::KickoffPrepare(_) | GameState::Kickoff(_)
+        )
     }
 
     /// During a penalty: all robots but the kicker and the defending keeper stay this far (m)
@@ -295,7 +310,11 @@ impl GameTracker {
     }
 
     fn owner(&self, color: TeamColor) -> Owner {
-        if color == self.team.color { Owner::Ours } else { Owner::Theirs }
+        if color == self.team.color {
+            Owner::Ours
+        } else {
+            Owner::Theirs
+        }
     }
 
     /// The state a command puts the game in, `prev` being the state before it.
@@ -490,7 +509,10 @@ mod tests {
 
     fn blue() -> Config {
         let mut c = Config::default();
-        c.team = TeamConfig { color: TeamColor::Blue, side: SideChoice::Referee };
+        c.team = TeamConfig {
+            color: TeamColor::Blue,
+            side: SideChoice::Referee,
+        };
         c
     }
 
@@ -508,14 +530,25 @@ mod tests {
         assert!(!g.game().may_touch_ball() && g.game().must_stay_in_own_half());
         // Repeated packets with the same counter change nothing.
         assert_eq!(s.tick(&mut g, 0.1), GameState::KickoffPrepare(Owner::Ours));
-        assert_eq!(s.command(&mut g, Command::NormalStart, 0.1), GameState::Kickoff(Owner::Ours));
+        assert_eq!(
+            s.command(&mut g, Command::NormalStart, 0.1),
+            GameState::Kickoff(Owner::Ours)
+        );
         assert!(g.game().may_touch_ball());
         g.push_ball(Some(Vec2::new(0.0, 0.0)));
         g.push_ball(Some(Vec2::new(0.03, 0.0)));
-        assert_eq!(g.game().state, GameState::Kickoff(Owner::Ours), "0.03 m is not in play");
+        assert_eq!(
+            g.game().state,
+            GameState::Kickoff(Owner::Ours),
+            "0.03 m is not in play"
+        );
         g.push_ball(Some(Vec2::new(0.051, 0.0)));
         assert_eq!(g.game().state, GameState::Running);
-        assert_eq!(s.tick(&mut g, 0.1), GameState::Running, "stays running until a new command");
+        assert_eq!(
+            s.tick(&mut g, 0.1),
+            GameState::Running,
+            "stays running until a new command"
+        );
         assert_eq!(g.game().our_keeper, 3);
         assert_eq!(g.game().ours.score, 2);
         assert_eq!(g.game().theirs.score, 1);
@@ -528,11 +561,18 @@ mod tests {
         let mut s = Script::new();
         s.command(&mut g, Command::PrepareKickoffYellow, 0.1);
         assert_eq!(g.game().state, GameState::KickoffPrepare(Owner::Theirs));
-        assert_eq!(s.command(&mut g, Command::NormalStart, 0.1), GameState::Kickoff(Owner::Theirs));
+        assert_eq!(
+            s.command(&mut g, Command::NormalStart, 0.1),
+            GameState::Kickoff(Owner::Theirs)
+        );
         assert!(!g.game().may_touch_ball());
         assert_eq!(g.game().ball_distance(), 0.5);
         assert_eq!(s.tick(&mut g, 9.9), GameState::Kickoff(Owner::Theirs));
-        assert_eq!(s.tick(&mut g, 0.2), GameState::Running, "kickoff time ran out");
+        assert_eq!(
+            s.tick(&mut g, 0.2),
+            GameState::Running,
+            "kickoff time ran out"
+        );
         // Free kick: the referee's action time, when given, decides.
         s.command(&mut g, Command::Stop, 1.0);
         s.action_left_us = Some(5_000_000);
@@ -562,9 +602,15 @@ mod tests {
         assert_eq!(g.game().state, GameState::Running);
         // FORCE_START runs at once; a stale NORMAL_START (no prepare before it) runs too.
         s.command(&mut g, Command::Stop, 0.1);
-        assert_eq!(s.command(&mut g, Command::ForceStart, 0.1), GameState::Running);
+        assert_eq!(
+            s.command(&mut g, Command::ForceStart, 0.1),
+            GameState::Running
+        );
         s.command(&mut g, Command::Stop, 0.1);
-        assert_eq!(s.command(&mut g, Command::NormalStart, 0.1), GameState::Running);
+        assert_eq!(
+            s.command(&mut g, Command::NormalStart, 0.1),
+            GameState::Running
+        );
         // The same command again with a new counter is a new command: a second free kick.
         s.command(&mut g, Command::DirectFreeYellow, 0.1);
         g.push_ball(Some(Vec2::zeros()));
@@ -581,7 +627,10 @@ mod tests {
         let mut g = GameTracker::new(&blue());
         let mut s = Script::new();
         s.blue_positive = Some(true); // we are blue on +x: the field is turned
-        s.designated = Some(Point { x: 1000.0, y: -2000.0 });
+        s.designated = Some(Point {
+            x: 1000.0,
+            y: -2000.0,
+        });
         s.command(&mut g, Command::Stop, 0.1);
         assert_eq!(
             s.command(&mut g, Command::BallPlacementYellow, 0.1),
@@ -591,8 +640,14 @@ mod tests {
         assert!((target - Vec2::new(-1.0, 2.0)).norm() < 1e-6, "{target:?}");
         assert_eq!(g.game().max_speed(), Some(1.5));
         let ball = Vec2::new(1.0, 2.0);
-        assert!(g.game().violates_placement_corridor(Vec2::new(0.0, 2.3), ball));
-        assert!(!g.game().violates_placement_corridor(Vec2::new(0.0, 2.6), ball));
+        assert!(
+            g.game()
+                .violates_placement_corridor(Vec2::new(0.0, 2.3), ball)
+        );
+        assert!(
+            !g.game()
+                .violates_placement_corridor(Vec2::new(0.0, 2.6), ball)
+        );
         s.next = Some(Command::DirectFreeBlue);
         assert_eq!(
             s.command(&mut g, Command::BallPlacementBlue, 0.1),
@@ -609,18 +664,27 @@ mod tests {
         let st = s.command(&mut g, Command::PreparePenaltyYellow, 0.1);
         assert_eq!(st, GameState::PenaltyPrepare(Owner::Theirs));
         assert_eq!(g.game().penalty_line_distance(), Some(1.0));
-        assert_eq!(s.command(&mut g, Command::NormalStart, 0.1), GameState::Penalty(Owner::Theirs));
+        assert_eq!(
+            s.command(&mut g, Command::NormalStart, 0.1),
+            GameState::Penalty(Owner::Theirs)
+        );
         assert!(!g.game().may_touch_ball());
         g.push_ball(Some(Vec2::new(2.0, 0.0)));
         g.push_ball(Some(Vec2::new(1.5, 0.0)));
         assert_eq!(g.game().state, GameState::Running);
         assert_eq!(s.command(&mut g, Command::Halt, 0.1), GameState::Halt);
         assert_eq!(g.game().max_speed(), Some(0.0));
-        assert_eq!(s.command(&mut g, Command::TimeoutBlue, 0.1), GameState::Timeout(Owner::Ours));
+        assert_eq!(
+            s.command(&mut g, Command::TimeoutBlue, 0.1),
+            GameState::Timeout(Owner::Ours)
+        );
         // HALT after STOP after a penalty prepare: NORMAL_START no longer starts a penalty.
         s.command(&mut g, Command::PreparePenaltyBlue, 0.1);
         s.command(&mut g, Command::Halt, 0.1);
-        assert_eq!(s.command(&mut g, Command::NormalStart, 0.1), GameState::Running);
+        assert_eq!(
+            s.command(&mut g, Command::NormalStart, 0.1),
+            GameState::Running
+        );
     }
 
     #[test]

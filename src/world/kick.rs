@@ -47,7 +47,12 @@ impl KickEvent {
     /// The same kick in a normalized frame.
     pub fn in_frame(&self, frame: &Frame) -> KickEvent {
         let vel = frame.vel_in(self.vel);
-        KickEvent { pos: frame.pos_in(self.pos), vel, direction: vel.y.atan2(vel.x), ..*self }
+        KickEvent {
+            pos: frame.pos_in(self.pos),
+            vel,
+            direction: vel.y.atan2(vel.x),
+            ..*self
+        }
     }
 }
 
@@ -147,7 +152,12 @@ impl KickDetector {
             .map(|(k, p)| (k, (p - last.pos).norm()))
             .filter(|(_, d)| *d <= self.robot_distance)
             .min_by(|a, b| a.1.total_cmp(&b.1));
-        self.pending = Some(Pending { origin: last, predicted_vel, post: vec![sample], kicker });
+        self.pending = Some(Pending {
+            origin: last,
+            predicted_vel,
+            post: vec![sample],
+            kicker,
+        });
         None
     }
 
@@ -156,8 +166,11 @@ impl KickDetector {
         let (a, v) = fit_kicked(params, &p.post, t1)?;
         // Residual of the fitted model.
         let model = StraightBall::kicked(params, a, v);
-        let sq: f32 =
-            p.post.iter().map(|s| (model.pos((s.time - t1) as f32) - s.pos).norm_squared()).sum();
+        let sq: f32 = p
+            .post
+            .iter()
+            .map(|s| (model.pos((s.time - t1) as f32) - s.pos).norm_squared())
+            .sum();
         let rms = (sq / p.post.len() as f32).sqrt();
         if !(rms.is_finite() && rms <= self.fit_tolerance) {
             return None;
@@ -171,8 +184,11 @@ impl KickDetector {
         let u = p.predicted_vel;
         let d = (p.origin.pos - u * t0 as f32) - (a - v * t1 as f32);
         let w = u - v;
-        let tk =
-            if w.norm_squared() > 1e-9 { (-(d.dot(&w)) / w.norm_squared()) as f64 } else { t0 };
+        let tk = if w.norm_squared() > 1e-9 {
+            (-(d.dot(&w)) / w.norm_squared()) as f64
+        } else {
+            t0
+        };
         let tk = tk.clamp(t0, t1);
         let back = (t1 - tk) as f32;
         let speed_at_t1 = v.norm();
@@ -192,7 +208,10 @@ impl KickDetector {
             chip,
             fit_rms: rms,
         };
-        Some(KickFit { event, ball: StraightBall::kicked(params, pos, vel) })
+        Some(KickFit {
+            event,
+            ball: StraightBall::kicked(params, pos, vel),
+        })
     }
 }
 
@@ -243,7 +262,11 @@ mod tests {
         (0..n)
             .map(|k| {
                 let t = k as f32 / 60.0;
-                BallSample { time: t0 + t as f64, pos: ball.pos(t), z: 0.0 }
+                BallSample {
+                    time: t0 + t as f64,
+                    pos: ball.pos(t),
+                    z: 0.0,
+                }
             })
             .collect()
     }
@@ -263,15 +286,28 @@ mod tests {
         let params = BallParams::default();
         let mut det = KickDetector::new(&TrackerConfig::default());
         let origin = Vec2::new(0.0, 0.0);
-        let kicker = RobotKey { color: TeamColor::Yellow, id: 4 };
+        let kicker = RobotKey {
+            color: TeamColor::Yellow,
+            id: 4,
+        };
         let robots = || {
             vec![
                 (kicker, Vec2::new(-0.09, 0.0)),
-                (RobotKey { color: TeamColor::Blue, id: 1 }, Vec2::new(2.0, 0.0)),
+                (
+                    RobotKey {
+                        color: TeamColor::Blue,
+                        id: 1,
+                    },
+                    Vec2::new(2.0, 0.0),
+                ),
             ]
         };
         for k in 0..10 {
-            let s = BallSample { time: k as f64 / 60.0, pos: origin, z: 0.0 };
+            let s = BallSample {
+                time: k as f64 / 60.0,
+                pos: origin,
+                z: 0.0,
+            };
             assert!(det.push(&params, s, Vec2::zeros(), robots).is_none());
         }
         // Kicked at t = 9.5/60 with 4 m/s along +x.
@@ -280,9 +316,17 @@ mod tests {
         let mut found = None;
         for k in 10..20 {
             let t = k as f64 / 60.0;
-            let s = BallSample { time: t, pos: ball.pos((t - tk) as f32), z: 0.0 };
+            let s = BallSample {
+                time: t,
+                pos: ball.pos((t - tk) as f32),
+                z: 0.0,
+            };
             // What a filter would predict: at rest before the kick is known, the kick after.
-            let predicted = if found.is_some() { ball.vel((t - tk) as f32) } else { Vec2::zeros() };
+            let predicted = if found.is_some() {
+                ball.vel((t - tk) as f32)
+            } else {
+                Vec2::zeros()
+            };
             if let Some(f) = det.push(&params, s, predicted, robots) {
                 assert!(found.is_none(), "one kick, detected once");
                 found = Some(f);
@@ -305,7 +349,11 @@ mod tests {
         let mut kicks = 0;
         for k in 0..3000 {
             let p = Vec2::new(gauss(&mut rng) * 0.004, gauss(&mut rng) * 0.004);
-            let s = BallSample { time: k as f64 / 60.0, pos: p, z: 0.0 };
+            let s = BallSample {
+                time: k as f64 / 60.0,
+                pos: p,
+                z: 0.0,
+            };
             kicks += det.push(&params, s, Vec2::zeros(), Vec::new).is_some() as u32;
             let _ = rng.random::<u8>();
         }

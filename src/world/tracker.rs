@@ -165,7 +165,11 @@ pub struct Tracker {
 }
 
 fn team_of(i: usize) -> TeamColor {
-    if i == 0 { TeamColor::Blue } else { TeamColor::Yellow }
+    if i == 0 {
+        TeamColor::Blue
+    } else {
+        TeamColor::Yellow
+    }
 }
 
 impl Tracker {
@@ -195,7 +199,10 @@ impl Tracker {
             use_geometry: config.field.use_geometry,
             ball_params,
             use_geometry_models: config.ball.use_geometry_models,
-            robots: [vec![None; MAX_ROBOT_ID as usize], vec![None; MAX_ROBOT_ID as usize]],
+            robots: [
+                vec![None; MAX_ROBOT_ID as usize],
+                vec![None; MAX_ROBOT_ID as usize],
+            ],
             ball: None,
             candidate: None,
             instant: None,
@@ -274,8 +281,15 @@ impl Tracker {
     pub fn set_commands(&mut self, commands: &Commands, time: f64, frame: &Frame) {
         let t = self.source_time(time);
         for c in &commands.robots {
-            let key = RobotKey { color: frame.color, id: c.id };
-            let sent = SentCommand { time: t, vel: frame.vel_out(c.vel), angular: c.angular };
+            let key = RobotKey {
+                color: frame.color,
+                id: c.id,
+            };
+            let sent = SentCommand {
+                time: t,
+                vel: frame.vel_out(c.vel),
+                angular: c.angular,
+            };
             if !(sent.vel.x.is_finite() && sent.vel.y.is_finite() && sent.angular.is_finite()) {
                 continue;
             }
@@ -312,14 +326,22 @@ impl Tracker {
             }
         }
         // Duplicates, per camera.
-        let cam = match self.cameras.iter_mut().find(|(id, _)| *id == frame.camera_id) {
+        let cam = match self
+            .cameras
+            .iter_mut()
+            .find(|(id, _)| *id == frame.camera_id)
+        {
             Some((_, c)) => c,
             None => {
                 self.cameras.push((frame.camera_id, CameraState::default()));
                 &mut self.cameras.last_mut().expect("just pushed").1
             }
         };
-        if cam.seen.iter().any(|&(n, tc)| n == frame.frame_number && tc == t) {
+        if cam
+            .seen
+            .iter()
+            .any(|&(n, tc)| n == frame.frame_number && tc == t)
+        {
             self.stats.duplicates += 1;
             return;
         }
@@ -409,7 +431,10 @@ impl Tracker {
     }
 
     fn pos_noise(&self) -> Noise {
-        Noise { meas: self.cfg.robot_pos_noise as f64, acc: self.cfg.robot_acc_noise as f64 }
+        Noise {
+            meas: self.cfg.robot_pos_noise as f64,
+            acc: self.cfg.robot_acc_noise as f64,
+        }
     }
 
     fn angle_noise(&self) -> Noise {
@@ -429,8 +454,11 @@ impl Tracker {
         t: f64,
     ) {
         let (pn, an) = (self.pos_noise(), self.angle_noise());
-        let (sigmas, floor, reinit) =
-            (self.cfg.gate_sigmas as f64, self.cfg.robot_gate_min as f64, self.cfg.reinit_after);
+        let (sigmas, floor, reinit) = (
+            self.cfg.gate_sigmas as f64,
+            self.cfg.robot_gate_min as f64,
+            self.cfg.reinit_after,
+        );
         let timeout = self.cfg.robot_timeout;
         let z = [pos.x as f64, pos.y as f64];
         let slot = &mut self.robots[team][id as usize];
@@ -464,9 +492,14 @@ impl Tracker {
         // Gate against the prediction at the measurement's time.
         let (e2, s) = if lag > 0.0 {
             let est = f.estimate_at(f.time());
-            let back =
-                Vec2::new(est.pos.x - est.vel.x * lag as f32, est.pos.y - est.vel.y * lag as f32);
-            ((pos - back).norm_squared() as f64, f.pos.cov[(0, 0)] + r_pos)
+            let back = Vec2::new(
+                est.pos.x - est.vel.x * lag as f32,
+                est.pos.y - est.vel.y * lag as f32,
+            );
+            (
+                (pos - back).norm_squared() as f64,
+                f.pos.cov[(0, 0)] + r_pos,
+            )
         } else {
             let cov = f.pos.predicted_cov(t - f.time(), pn.acc);
             let est = f.estimate_at(t);
@@ -504,7 +537,10 @@ impl Tracker {
         for (i, list) in self.robots.iter().enumerate() {
             for (id, r) in list.iter().enumerate() {
                 if let Some(r) = r {
-                    let key = RobotKey { color: team_of(i), id: id as u32 };
+                    let key = RobotKey {
+                        color: team_of(i),
+                        id: id as u32,
+                    };
                     out.push((key, r.filter.estimate_at(t).pos));
                 }
             }
@@ -554,7 +590,9 @@ impl Tracker {
                 }
             }
         }
-        let lost = self.ball.is_none_or(|b| t - b.last_seen > self.cfg.ball_timeout);
+        let lost = self
+            .ball
+            .is_none_or(|b| t - b.last_seen > self.cfg.ball_timeout);
         if lost {
             // Take the most confident detection.
             let best = valid.iter().max_by(|a, b| a.2.total_cmp(&b.2)).copied();
@@ -567,7 +605,11 @@ impl Tracker {
         let f = track.filter;
         let lag = (f.time() - t).max(0.0);
         let (pred, pred_vel, _) = f.predict_state(&self.ball_params, t.max(f.time()));
-        let pred = if lag > 0.0 { pred - pred_vel * lag as f32 } else { pred };
+        let pred = if lag > 0.0 {
+            pred - pred_vel * lag as f32
+        } else {
+            pred
+        };
         let acc = self.ball_acc(pred, t);
         let s = f.kf.predicted_cov((t - f.time()).max(0.0), acc)[(0, 0)] + meas * meas;
         let gap = (t - track.last_seen).max(0.0);
@@ -626,11 +668,19 @@ impl Tracker {
     fn start_ball(&mut self, p: Vec2, z: f32, t: f64, meas: f64) {
         let mut filter = BallFilter::new(p, t, meas);
         filter.z = z;
-        self.ball = Some(BallTrack { filter, last_seen: t });
+        self.ball = Some(BallTrack {
+            filter,
+            last_seen: t,
+        });
         self.candidate = None;
         self.kick.reset();
-        self.instant =
-            Some(InstantSample { time: t, sum: p, weight: 1.0, z, predicted_vel: Vec2::zeros() });
+        self.instant = Some(InstantSample {
+            time: t,
+            sum: p,
+            weight: 1.0,
+            z,
+            predicted_vel: Vec2::zeros(),
+        });
         self.stats.balls_started += 1;
     }
 
@@ -644,10 +694,20 @@ impl Tracker {
         match self.candidate {
             Some(c) if consistent(&c) => {
                 if t > c.last.0 + SAME_INSTANT {
-                    self.candidate = Some(BallCandidate { last: (t, p), count: c.count + 1, ..c });
+                    self.candidate = Some(BallCandidate {
+                        last: (t, p),
+                        count: c.count + 1,
+                        ..c
+                    });
                 }
             }
-            _ => self.candidate = Some(BallCandidate { first: (t, p), last: (t, p), count: 1 }),
+            _ => {
+                self.candidate = Some(BallCandidate {
+                    first: (t, p),
+                    last: (t, p),
+                    count: 1,
+                })
+            }
         }
         let Some(c) = self.candidate else { return };
         let track_unseen = self.ball.is_none_or(|b| t - b.last_seen > 0.05);
@@ -671,10 +731,17 @@ impl Tracker {
         if s.weight <= 0.0 {
             return;
         }
-        let sample = BallSample { time: s.time, pos: s.sum / s.weight, z: s.z };
+        let sample = BallSample {
+            time: s.time,
+            pos: s.sum / s.weight,
+            z: s.z,
+        };
         let params = self.ball_params;
         let robots = self.robot_positions(s.time);
-        let Some(fit) = self.kick.push(&params, sample, s.predicted_vel, || robots.clone()) else {
+        let Some(fit) = self
+            .kick
+            .push(&params, sample, s.predicted_vel, || robots.clone())
+        else {
             return;
         };
         self.stats.kicks += 1;
@@ -685,7 +752,8 @@ impl Tracker {
             let dt = (t - fit.event.time).max(0.0) as f32;
             let (p, v) = (fit.ball.pos(dt), fit.ball.vel(dt));
             let sliding = dt < fit.ball.switch_time();
-            b.filter.restart(&params, p, v, t, sliding, fit.event.speed, meas);
+            b.filter
+                .restart(&params, p, v, t, sliding, fit.event.speed, meas);
         }
         self.kicks.push(fit.event);
     }
@@ -699,7 +767,10 @@ impl Tracker {
                 }
             }
         }
-        if self.ball.is_some_and(|b| t - b.last_seen > self.cfg.ball_timeout) {
+        if self
+            .ball
+            .is_some_and(|b| t - b.last_seen > self.cfg.ball_timeout)
+        {
             self.ball = None;
             self.kick.reset();
             self.instant = None;
@@ -730,7 +801,10 @@ impl Tracker {
                 if t - track.last_seen > self.cfg.robot_timeout {
                     continue;
                 }
-                let key = RobotKey { color, id: id as u32 };
+                let key = RobotKey {
+                    color,
+                    id: id as u32,
+                };
                 let (pos, vel, angle, w) = self.extrapolate_robot(key, &track.filter, t);
                 let robot = Robot {
                     id: id as u32,
@@ -739,13 +813,25 @@ impl Tracker {
                     orientation: frame.angle_in(angle),
                     angular_vel: w,
                 };
-                if ours { world.ours.push(robot) } else { world.theirs.push(robot) }
+                if ours {
+                    world.ours.push(robot)
+                } else {
+                    world.theirs.push(robot)
+                }
             }
         }
-        world.ball = self.ball.filter(|b| t - b.last_seen <= self.cfg.ball_timeout).map(|b| {
-            let (p, v, sliding) = b.filter.predict_state(&self.ball_params, t);
-            Ball { pos: frame.pos_in(p), vel: frame.vel_in(v), z: b.filter.z, sliding }
-        });
+        world.ball = self
+            .ball
+            .filter(|b| t - b.last_seen <= self.cfg.ball_timeout)
+            .map(|b| {
+                let (p, v, sliding) = b.filter.predict_state(&self.ball_params, t);
+                Ball {
+                    pos: frame.pos_in(p),
+                    vel: frame.vel_in(v),
+                    z: b.filter.z,
+                    sliding,
+                }
+            });
         world
     }
 
@@ -812,7 +898,13 @@ fn approach(p: Vec2, v: Vec2, target: Vec2, amax: f32, dt: f32) -> (Vec2, Vec2) 
 }
 
 fn approach_1d(a: f32, w: f32, target: f32, amax: f32, dt: f32) -> (f32, f32) {
-    let (p, v) = approach(Vec2::new(a, 0.0), Vec2::new(w, 0.0), Vec2::new(target, 0.0), amax, dt);
+    let (p, v) = approach(
+        Vec2::new(a, 0.0),
+        Vec2::new(w, 0.0),
+        Vec2::new(target, 0.0),
+        amax,
+        dt,
+    );
     (p.x, v.x)
 }
 
@@ -877,7 +969,10 @@ mod tests {
         let plain = tr.world_at(t_last + 0.1, &frame_ours);
         assert!(plain.our_robot(1).unwrap().pos.norm() < 0.01);
         let cmd = Commands {
-            robots: vec![RobotCommand { vel: Vec2::new(1.0, 0.0), ..RobotCommand::stop(1) }],
+            robots: vec![RobotCommand {
+                vel: Vec2::new(1.0, 0.0),
+                ..RobotCommand::stop(1)
+            }],
         };
         tr.set_commands(&cmd, t_last, &frame_ours);
         let w = tr.world_at(t_last + 0.1, &frame_ours);
