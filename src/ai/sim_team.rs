@@ -18,12 +18,22 @@ pub struct SimTeam {
 
 impl SimTeam {
     pub fn new(color: TeamColor, config: &Config) -> Self {
+        Self::with_team(color, config, "ai", Team::new)
+    }
+
+    /// With the team built by `make` from the config (our colour set), e.g. another scorer.
+    pub fn with_team(
+        color: TeamColor,
+        config: &Config,
+        name: &str,
+        make: impl FnOnce(&Config) -> Team,
+    ) -> Self {
         let mut config = config.clone();
         config.team.color = color;
         Self {
-            team: Team::new(&config),
+            team: make(&config),
             game: GameTracker::new(&config),
-            name: "ai".into(),
+            name: name.into(),
         }
     }
 }

@@ -3,17 +3,13 @@
 //! (`tikitaka eval match`): the same team with the MLP against itself with the linear scorer.
 
 use super::{FeatureVec, Scorer};
+use crate::ai::Team;
+use crate::ai::sim_team::SimTeam;
 use crate::ai::sweep_planner::{CacopScorer, SweepPassPlanner};
-use crate::ai::{Context, Team};
-use crate::command::Commands;
 use crate::config::{Config, TeamColor};
 use crate::io::FileSink;
 use crate::pass::Cacop;
-use crate::proto::Referee;
 use crate::sim::match_runner::{MatchReport, MatchRunner};
-use crate::sim::team::TeamAi;
-use crate::world::World;
-use crate::world::game::GameTracker;
 use rayon::prelude::*;
 
 /// A [`Scorer`] as the pass planner's CACOP scorer.
@@ -27,40 +23,16 @@ impl CacopScorer for ScorerAdapter {
 }
 
 /// `ai::Team` whose pass planner ranks the feasible set with `scorer`, as a simulator team.
-pub struct ScoredTeam {
-    team: Team,
-    game: GameTracker,
-    name: String,
-}
+pub struct ScoredTeam;
 
 impl ScoredTeam {
-    pub fn new(color: TeamColor, config: &Config, scorer: Box<dyn Scorer>) -> Self {
-        let mut config = config.clone();
-        config.team.color = color;
+    #[allow(clippy::new_ret_no_self)]
+    pub fn new(color: TeamColor, config: &Config, scorer: Box<dyn Scorer>) -> SimTeam {
         let name = format!("ai+{}", scorer.name());
-        let planner = SweepPassPlanner::new(&config, Some(Box::new(ScorerAdapter(scorer))));
-        Self {
-            team: Team::with_planner(&config, Box::new(planner)),
-            game: GameTracker::new(&config),
-            name,
-        }
-    }
-}
-
-impl TeamAi for ScoredTeam {
-    fn tick(&mut self, world: &World, referee: &Referee) -> Commands {
-        self.game.push_referee(referee);
-        self.game.push_ball(world.ball.map(|b| b.pos));
-        let ctx = Context::from_game(self.game.game());
-        self.team.tick(world, &ctx)
-    }
-
-    fn can_place_ball(&self) -> bool {
-        true
-    }
-
-    fn name(&self) -> &str {
-        &self.name
+        SimTeam::with_team(color, config, &name, |config| {
+            let planner = SweepPassPlanner::new(config, Some(Box::new(ScorerAdapter(scorer))));
+            Team::with_planner(config, Box::new(planner))
+        })
     }
 }
 
