@@ -114,7 +114,7 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 }
 
 /// Exactly `time_2d_lower_bound(..) <= tk && time_2d(..) <= tk` (the acceptance test of
-/// `physics::intercept`), usually without finishing the α search.
+/// `physics::intercept`); the cheap lower bound settles most calls.
 #[inline]
 fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> bool {
     if time_2d_lower_bound(p0, v, p1, vmax, amax) > tk {
@@ -124,95 +124,6 @@ fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> boo
     // physics solver step for step, and the solver changed to a global search over monotone
     // intervals; until an early-deciding twin exists there, use the real thing.
     time_2d(p0, v, p1, vmax, amax) <= tk
-}
-
-/// Whether `time_2d` (displacement `d`, start velocity `v`) is ≤ `tk`, decided as early as
-/// possible inside a step-for-step copy of the α search of `physics::bangbang::solve_alpha`
-/// (same seed, same Illinois steps, same stopping rules). `None`: the special cases with an
-/// idle axis, left to `time_2d` itself.
-///
-/// * `time_2d` returns the best max(Tx, Ty) over the split values c it visits, so once the
-///   best so far is ≤ tk the answer is yes (bit for bit the same numbers).
-/// * Tx is non-increasing and Ty non-decreasing in c, so for visited c₁ ≤ c₂ every c has
-///   max(Tx(c), Ty(c)) ≥ min(Tx(c₂), Ty(c₁)); with c₁ = c₂ any visited c gives min(Tx, Ty).
-///   Once such a bound (shrunk by the slack) exceeds tk the answer is no.
-///
-/// The seed is near the crossing, so one or two iterations decide almost every call. A test
-/// (fast == reference) keeps this copy equal to the physics code.
-#[allow(dead_code)]
-#[inline]
-fn alpha_decides(d: Vec2, v: Vec2, vmax: f32, amax: f32, tk: f32) -> Option<bool> {
-    let x_idle = d.x == 0.0 && v.x == 0.0;
-    let y_idle = d.y == 0.0 && v.y == 0.0;
-    if x_idle || y_idle {
-        return None;
-    }
-    let k = 0.5 / amax;
-    let e = Vec2::new(d.x - v.x * v.x.abs() * k, d.y - v.y * v.y.abs() * k);
-    let en = e.norm();
-    let mut c = if en > 0.0 { e.x.abs() / en } else { 0.5 };
-    c = c.clamp(1e-3, 1.0 - 1e-6);
-    let (mut lo, mut hi) = (0.0f32, 1.0f32);
-    let (mut g_lo, mut g_hi) = (f32::NAN, f32::NAN);
-    let mut last_side = 0i8;
-    let mut best_t = f32::INFINITY;
-    // Ty at the highest visited c below the crossing, Tx at the lowest above it.
-    let (mut ty_lo, mut tx_hi) = (0.0f32, 0.0f32);
-    let mut lower = 0.0f32;
-    for _ in 0..ALPHA_MAX_ITER {
-        let s = (1.0 - c * c).max(0.0).sqrt();
-        let tx = time_1d(d.x, v.x, vmax * c, amax * c);
-        let ty = time_1d(d.y, v.y, vmax * s, amax * s);
-        let t = tx.max(ty);
-        if t < best_t {
-            best_t = t;
-        }
-        if best_t <= tk {
-            return Some(true);
-        }
-        lower = lower.max(tx.min(ty));
-        let g = tx - ty;
-        if g.abs() <= ALPHA_TOL {
-            break;
-        }
-        if g > 0.0 {
-            lo = c;
-            g_lo = g;
-            ty_lo = ty;
-            if last_side > 0 {
-                g_hi *= 0.5;
-            }
-            last_side = 1;
-        } else {
-            hi = c;
-            g_hi = g;
-            tx_hi = tx;
-            if last_side < 0 {
-                g_lo *= 0.5;
-            }
-            last_side = -1;
-        }
-        if lo > 0.0 && hi < 1.0 {
-            lower = lower.max(tx_hi.min(ty_lo));
-        }
-        if shrink(lower) > tk {
-            return Some(false);
-        }
-        if hi - lo < 1e-7 {
-            break;
-        }
-        let mut next = if g_lo.is_finite() && g_hi.is_finite() {
-            lo + g_lo * (hi - lo) / (g_lo - g_hi)
-        } else {
-            let (kx, ky) = (tx * c, ty * s);
-            kx / (kx * kx + ky * ky).sqrt()
-        };
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        c = next;
-    }
-    Some(best_t <= tk)
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -230,9 +141,6 @@ fn rest_lower_bound(r: &super::frame::SweepRobot, p: Vec2, vcap: f32) -> f32 {
     shrink(time_1d(dist, v_along, vcap, r.amax))
 }
 
-/// The α search's limits (as in `physics::bangbang`).
-const ALPHA_TOL: f32 = 1e-4;
-const ALPHA_MAX_ITER: usize = 40;
 
 /// Steps per block of the block bound.
 const BLOCK: usize = 8;
@@ -369,14 +277,7 @@ fn search_robot(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) ->
                 let last_pos = path.pos(n - 1);
                 // k·dt ≥ T, so T > (bound − 1)·dt already loses.
                 let hopeless = bound != u64::MAX
-                    && (rest_lower_bound(r, last_pos, b.vcap) > (bound - 1) as f32 * dt
-                        || alpha_decides(
-                            last_pos - r.pos,
-                            r.vel,
-                            r.vmax,
-                            r.amax,
-                            (bound - 1) as f32 * dt,
-                        ) == Some(false));
+                    && rest_lower_bound(r, last_pos, b.vcap) > (bound - 1) as f32 * dt;
                 if !hopeless {
                     let t = time_2d(r.pos, r.vel, last_pos, r.vmax, r.amax);
                     let k_rest = (n - 1) as u32;
