@@ -19,6 +19,9 @@ pub enum HeatmapCommand {
     Intercept(InterceptHeatmapArgs),
     /// The feasible collaborative behaviour set of a scene (the paper's Fig. 5).
     Feasible(FeasibleHeatmapArgs),
+    /// The score of each best interception point over the field (the paper's Fig. 6; same as
+    /// `eval passscore`).
+    Passscore(crate::cli::eval::PassscoreArgs),
 }
 
 #[derive(Debug, Args)]
@@ -59,6 +62,7 @@ fn default_start_x(speed: f32) -> f32 {
 pub fn run(args: &HeatmapArgs, config: &crate::config::Config) -> Result<()> {
     let a = match &args.what {
         HeatmapCommand::Intercept(a) => a,
+        HeatmapCommand::Passscore(p) => return crate::cli::eval::passscore(p.clone(), config),
         HeatmapCommand::Feasible(f) => {
             use crate::cli::sweep::SceneSource;
             let source = match (&f.scene, f.random) {
