@@ -891,13 +891,30 @@ fn clamp_to_situation(mut t: Vec2, f: &Field, ctx: &Context, ball: Vec2) -> Vec2
         }
         Situation::Stop | Situation::FreeKick { ours: false } => {
             let d = t - ball;
-            if d.norm() < STOP_DISTANCE + 0.1 {
+            let keep = STOP_DISTANCE + 0.15;
+            if d.norm() < keep {
                 let dir = if d.norm() > 1e-3 {
                     d.normalize()
                 } else {
                     (f.our_goal() - ball).normalize()
                 };
-                t = ball + dir * (STOP_DISTANCE + 0.1);
+                // On the circle around the ball, the nearest spot that is outside both defense
+                // areas (near our area the straight push would land inside it, and the area
+                // then pushes the robot back into the circle).
+                let clear = |p: Vec2| {
+                    !f.in_our_defense_area(p, DEFENSE_CLEARANCE + 0.05)
+                        && !f.in_their_defense_area(p, DEFENSE_CLEARANCE + 0.05)
+                        && f.contains(p, 0.0)
+                };
+                let base = dir.y.atan2(dir.x);
+                t = (0..=18)
+                    .flat_map(|i| [i as f32, -(i as f32)])
+                    .map(|i| {
+                        let a = base + i * 0.17;
+                        ball + Vec2::new(a.cos(), a.sin()) * keep
+                    })
+                    .find(|p| clear(*p))
+                    .unwrap_or(ball + dir * keep);
             }
         }
         _ => {}
