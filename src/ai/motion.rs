@@ -202,7 +202,7 @@ pub fn move_to(
         .min_by_key(|o| !matches!(o, Obstacle::Rect { .. }));
     if let Some(o) = inside {
         let out = legal_goal(
-            o.push_out(pos, limits.clearance),
+            exit_point(o, pos, limits.clearance, field),
             obstacles,
             field,
             limits.clearance,
@@ -218,9 +218,30 @@ pub fn move_to(
     keep_out_of_areas(pos, v, obstacles, limits)
 }
 
+/// The way out of `o`: the nearest exit that lies in the usable field (a defense area's far
+/// side is behind the goal line, where a robot cannot go).
+fn exit_point(o: &Obstacle, pos: Vec2, margin: f32, field: &Field) -> Vec2 {
+    match *o {
+        Obstacle::Rect { min, max } => {
+            let m = margin + 1e-3;
+            [
+                Vec2::new(min.x - m, pos.y),
+                Vec2::new(max.x + m, pos.y),
+                Vec2::new(pos.x, min.y - m),
+                Vec2::new(pos.x, max.y + m),
+            ]
+            .into_iter()
+            .filter(|c| field.contains(*c, field.boundary_width * 0.5))
+            .min_by(|a, b| (a - pos).norm().total_cmp(&(b - pos).norm()))
+            .unwrap_or_else(|| o.push_out(pos, margin))
+        }
+        _ => o.push_out(pos, margin),
+    }
+}
+
 /// Never drive into a rectangle (a defense area): slows the velocity down until the robot's
 /// stopping point stays outside, unless the robot is inside already (then it may leave).
-fn keep_out_of_areas(pos: Vec2, v: Vec2, obstacles: &[Obstacle], limits: &MoveLimits) -> Vec2 {
+pub fn keep_out_of_areas(pos: Vec2, v: Vec2, obstacles: &[Obstacle], limits: &MoveLimits) -> Vec2 {
     let stop_point = |v: Vec2| pos + v * (v.norm() / (2.0 * limits.acc_max) + limits.period);
     let rects: Vec<&Obstacle> = obstacles
         .iter()

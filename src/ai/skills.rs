@@ -107,9 +107,10 @@ pub fn kick_ball(
         let approach = if kick.is_some() { 0.8 } else { 0.5 };
         let vel = dir * approach - side * 4.0 + ball.vel;
         let at_kicker = (-along) <= touch + 0.025 && lateral < 0.03 && heading_err < 0.12;
+        let vel = super::motion::cap(vel, limits.vel_max);
         return RobotCommand {
             id: robot.id,
-            vel: super::motion::cap(vel, limits.vel_max),
+            vel: super::motion::keep_out_of_areas(robot.pos, vel, obstacles, limits),
             angular,
             kick: if at_kicker { kick } else { None },
             dribbler: if kick.is_none() { 1.0 } else { 0.0 },

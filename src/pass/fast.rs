@@ -141,7 +141,6 @@ fn rest_lower_bound(r: &super::frame::SweepRobot, p: Vec2, vcap: f32) -> f32 {
     shrink(time_1d(dist, v_along, vcap, r.amax))
 }
 
-
 /// Steps per block of the block bound.
 const BLOCK: usize = 8;
 
