@@ -11,8 +11,7 @@ use super::scene::Team;
 use crate::config::{Config, KickMode};
 use crate::geometry::{Field, Vec2};
 use crate::physics::{
-    BallParams, BallSample, ChipBall, ChipParams, FieldBounds, StraightBall, sample_chip,
-    sample_straight,
+    BallParams, BallSample, ChipBall, FieldBounds, StraightBall, sample_chip, sample_straight,
 };
 use crate::world::World;
 
@@ -47,26 +46,6 @@ pub struct Frame {
     pub margin_steps: u32,
     pub goalie_in_defense_area: bool,
     pub features: FeatureContext,
-}
-
-/// Ball model parameters from `[ball]`.
-pub fn ball_params(config: &Config) -> BallParams {
-    let b = &config.ball;
-    let c = &b.chip;
-    BallParams {
-        acc_slide: b.acc_slide,
-        acc_roll: b.acc_roll,
-        k_switch: b.k_switch,
-        stop_speed: b.stop_speed,
-        chip: ChipParams {
-            angle_deg: c.angle_deg,
-            damping_z: c.damping_z,
-            damping_xy_first_hop: c.damping_xy_first_hop,
-            damping_xy_other_hops: c.damping_xy_other_hops,
-            min_hop_height: c.min_hop_height,
-            gravity: c.gravity,
-        },
-    }
 }
 
 /// The margin `[pass] margin` (s) as whole steps of `dt`, rounded up (a hair of tolerance keeps
@@ -136,7 +115,7 @@ impl Frame {
                 half_length: field.half_length,
                 half_width: field.half_width,
             },
-            ball: ball_params(config),
+            ball: config.ball_params(),
             dt: config.pass.dt,
             robot_height: config.robot.height,
             margin_steps: margin_steps(config.pass.margin, config.pass.dt),

@@ -16,7 +16,7 @@
 //! accuracy), so a decision T_k ≤ k·Δt within rounding of a tie can go the other way: results
 //! equal the reference except at such near-ties (`tests/sweep_gpu.rs` counts them).
 
-use super::frame::{Frame, Hit, KickedBall, Outcome, ball_params};
+use super::frame::{Frame, Hit, KickedBall, Outcome};
 use super::grid::{Action, ActionGrid};
 use super::scene::Team;
 use crate::config::{Config, KickMode};
@@ -220,7 +220,7 @@ impl GpuSweep {
         }
         let pipelines = [&sample, &intercept, &reduce];
         let robots = config.pass.max_robots as usize;
-        let cap = sample_cap(&ball_params(config), config.pass.dt, grid.actions());
+        let cap = sample_cap(&config.ball_params(), config.pass.dt, grid.actions());
         let buffers = Self::create_buffers(&device, pipelines, grid.len(), robots, cap);
         let mut s = Self {
             device,
@@ -625,7 +625,7 @@ mod tests {
     fn sample_cap_holds_every_path_of_the_grid() {
         let c = Config::default();
         let grid = ActionGrid::from_config(&c);
-        let ball = ball_params(&c);
+        let ball = c.ball_params();
         let cap = sample_cap(&ball, c.pass.dt, grid.actions());
         // The flat 6.5 m/s kick rolls for about 6.8 s: about 410 samples at 60 Hz.
         assert!((400..=440).contains(&cap), "{cap}");

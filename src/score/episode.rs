@@ -254,7 +254,7 @@ fn mark(config: &Config, world: &mut World, leader: u32, time: f32) {
 /// opponent gets the ball at step j when it can reach the point `reach` short of the ball
 /// (bang-bang time) by j·Δt plus the sweep's margin, at any step up to the receiver's.
 pub fn body_safe(config: &Config, world: &World, cacops: Vec<Cacop>) -> Vec<Cacop> {
-    let params_ball = crate::pass::frame::ball_params(config);
+    let params_ball = config.ball_params();
     let origin = world.ball.map_or(Vec2::zeros(), |b| b.pos);
     let dt = config.pass.dt;
     let height = config.robot.height;
@@ -340,7 +340,7 @@ fn execute(
     params: &EpisodeParams,
     rng: &mut ChaCha8Rng,
 ) -> (Outcome, Option<Loss>, Vec2, u32) {
-    let params_ball = crate::pass::frame::ball_params(config);
+    let params_ball = config.ball_params();
     let origin = world.ball.map_or(Vec2::zeros(), |b| b.pos);
     let a = cacop.action;
     let turn = gauss(rng) * params.dir_noise;

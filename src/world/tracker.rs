@@ -175,22 +175,7 @@ fn team_of(i: usize) -> TeamColor {
 impl Tracker {
     pub fn new(config: &Config) -> Self {
         let field = Field::from_config(&config.field);
-        let b = &config.ball;
-        let c = &b.chip;
-        let ball_params = BallParams {
-            acc_slide: b.acc_slide,
-            acc_roll: b.acc_roll,
-            k_switch: b.k_switch,
-            stop_speed: b.stop_speed,
-            chip: crate::physics::ChipParams {
-                angle_deg: c.angle_deg,
-                damping_z: c.damping_z,
-                damping_xy_first_hop: c.damping_xy_first_hop,
-                damping_xy_other_hops: c.damping_xy_other_hops,
-                min_hop_height: c.min_hop_height,
-                gravity: c.gravity,
-            },
-        };
+        let ball_params = config.ball_params();
         Self {
             cfg: config.tracker.clone(),
             robot_cfg: config.robot.clone(),
