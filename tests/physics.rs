@@ -140,6 +140,17 @@ proptest! {
     }
 
     #[test]
+    fn at_most_decides_exactly_like_time_2d(
+        p0 in vec2(6.0), v0 in vec2(4.0), p1 in vec2(6.0), rel in -0.02f32..0.02, abs in -2e-3f32..2e-3,
+    ) {
+        // Times close to the answer (where an early stop could go wrong) and far from it.
+        let t = time_2d(p0, v0, p1, VMAX, AMAX);
+        for goal in [t, t * (1.0 + rel), t + abs, t * 0.5, t * 2.0, 0.0, t - 1e-6, t + 1e-6] {
+            prop_assert_eq!(time_2d_at_most(p0, v0, p1, VMAX, AMAX, goal), t <= goal, "t {} goal {}", t, goal);
+        }
+    }
+
+    #[test]
     fn lower_bound_never_exceeds_time_2d(p0 in vec2(6.0), v0 in vec2(4.0), p1 in vec2(6.0)) {
         let t = time_2d(p0, v0, p1, VMAX, AMAX);
         let lb = time_2d_lower_bound(p0, v0, p1, VMAX, AMAX);

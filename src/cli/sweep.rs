@@ -40,17 +40,19 @@ pub fn timed(
     sweeper: &mut Sweeper,
     scene: &Scene,
     repeat: usize,
-) -> anyhow::Result<(SweepResult, Vec<f64>)> {
+) -> anyhow::Result<(SweepResult, Vec<f64>, Vec<f64>)> {
     let mut times = Vec::with_capacity(repeat);
+    let mut judge = Vec::with_capacity(repeat);
     let mut last = None;
     for _ in 0..repeat.max(1) {
         let r = sweeper
             .sweep_with_goalie(&scene.world, scene.leader, scene.goalie)
             .context("sweep failed")?;
         times.push(r.timings.total_ms);
+        judge.push(r.timings.judge_ms);
         last = Some(r);
     }
-    Ok((last.expect("at least one sweep"), times))
+    Ok((last.expect("at least one sweep"), times, judge))
 }
 
 fn cacop_json(c: &Cacop) -> serde_json::Value {
@@ -84,12 +86,13 @@ pub fn sweep(
 ) -> anyhow::Result<()> {
     let scene = load_scene(source, config)?;
     let mut sweeper = Sweeper::with_backend(config, backend.unwrap_or(config.pass.backend));
-    let (result, mut times) = timed(&mut sweeper, &scene, repeat)?;
+    let (result, mut times, mut judge) = timed(&mut sweeper, &scene, repeat)?;
     let (median, min) = median_min(&mut times);
+    let (judge_median, _) = median_min(&mut judge);
     let reference = if compare_reference && sweeper.backend() != Backend::Reference {
         let mut r = Sweeper::with_backend(config, SweepBackend::Reference);
         let reps = repeat.clamp(1, 3);
-        let (res, mut t) = timed(&mut r, &scene, reps)?;
+        let (res, mut t, _) = timed(&mut r, &scene, reps)?;
         let (m, _) = median_min(&mut t);
         Some((res, m))
     } else {
@@ -106,6 +109,7 @@ pub fn sweep(
             "best": best.iter().map(|c| cacop_json(c)).collect::<Vec<_>>(),
             "median_ms": median,
             "min_ms": min,
+            "judge_median_ms": judge_median,
             "repeat": times.len(),
             "digest": result.digest(),
         });

@@ -23,7 +23,7 @@ use super::frame::{Frame, Hit, Outcome};
 use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
-use crate::physics::{time_1d, time_2d, time_2d_lower_bound};
+use crate::physics::{time_1d, time_2d, time_2d_at_most, time_2d_lower_bound};
 use rayon::prelude::*;
 
 mod paths;
@@ -120,10 +120,8 @@ fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> boo
     if time_2d_lower_bound(p0, v, p1, vmax, amax) > tk {
         return false;
     }
-    // The α search is physics' own (`time_2d`): a copy that decides early must follow the
-    // physics solver step for step, and the solver changed to a global search over monotone
-    // intervals; until an early-deciding twin exists there, use the real thing.
-    time_2d(p0, v, p1, vmax, amax) <= tk
+    // Physics' own early-deciding twin of the α search: exactly `time_2d(..) <= tk`.
+    time_2d_at_most(p0, v, p1, vmax, amax, tk)
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -274,9 +272,14 @@ fn search_robot(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) ->
             // definition in physics::intercept).
             if path.last_at_rest && path.reach[n - 1] {
                 let last_pos = path.pos(n - 1);
-                // k·dt ≥ T, so T > (bound − 1)·dt already loses.
-                let hopeless = bound != u64::MAX
-                    && rest_lower_bound(r, last_pos, b.vcap) > (bound - 1) as f32 * dt;
+                // The k below is at least ceil(T/dt); it beats `bound` only if
+                // (bound − 1)·dt ≥ T, which the bound and then the decision twin settle
+                // before the exact time is needed.
+                let hopeless = bound != u64::MAX && {
+                    let t_last = (bound - 1) as f32 * dt;
+                    rest_lower_bound(r, last_pos, b.vcap) > t_last
+                        || !time_2d_at_most(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last)
+                };
                 if !hopeless {
                     let t = time_2d(r.pos, r.vel, last_pos, r.vmax, r.amax);
                     let k_rest = (n - 1) as u32;

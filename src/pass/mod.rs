@@ -206,8 +206,9 @@ impl Sweeper {
 
 /// The CACOPs of all outcomes, in grid order.
 pub fn judge_all(frame: &Frame, actions: &[Action], outcomes: &[Outcome]) -> Vec<Cacop> {
+    use rayon::prelude::*;
     actions
-        .iter()
+        .par_iter()
         .zip(outcomes)
         .enumerate()
         .filter_map(|(i, (a, o))| frame.judge(i, a, o))

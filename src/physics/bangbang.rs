@@ -293,11 +293,46 @@ impl Best {
 /// (a return trip of 2·sqrt(overshoot/a)), so rounding must fall on the braking side.
 const BRAKE_POINT_NUDGE: f32 = 1.0 + 2e-6;
 
+/// What an α search is run for.
+#[derive(Clone, Copy)]
+enum Goal {
+    /// The best time ([`time_2d`]).
+    Optimum,
+    /// Only whether the best time is at most this ([`time_2d_at_most`]): the search stops as
+    /// soon as that is settled either way.
+    AtMost(f32),
+}
+
+/// A lower bound on the times a search may still offer, shrunk against f32 rounding: the
+/// evaluated axis times are monotone only up to rounding, and the nudged braking points leave
+/// a sliver of the next monotone piece inside an interval (see [`BRAKE_POINT_NUDGE`]).
+#[inline(always)]
+fn settled_floor(floor: f32) -> f32 {
+    floor * (1.0 - 1e-5) - 1e-5
+}
+
+/// Whether `goal` is already settled: an offer at most its time was made, or nothing the
+/// search may still evaluate (each offer ≥ `floor`) can be.
+#[inline(always)]
+fn settled(goal: Goal, best: &Best, floor: f32) -> bool {
+    match goal {
+        Goal::Optimum => false,
+        Goal::AtMost(t) => best.t <= t || settled_floor(floor) > t,
+    }
+}
+
 /// Finds where g(c) = Tx − Ty changes sign in (a, b), g(a) and g(b) of opposite signs (±∞ at
-/// c = 0 and 1), starting at `c`; every evaluated max(Tx, Ty) is offered to `best`.
+/// c = 0 and 1), starting at `c`; every evaluated max(Tx, Ty) is offered to `best`. Each end
+/// comes with its axis times (Tx, Ty), which bound every later offer from below (both are
+/// monotone on the interval).
 ///
 /// Illinois regula falsi, with a scale-invariant first step while one end is infinite (as if
 /// each time were inversely proportional to its share) and bisection as the safeguard.
+///
+/// With [`Goal::AtMost`], returns true once the goal is settled; `later` bounds every offer
+/// the caller may still make after this search, so a "no" may only be given when it too is
+/// too late. The sequence of evaluations up to that point is the same as for
+/// [`Goal::Optimum`], so the answer is exactly `solve_alpha(..).2 <= t`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn cross(
@@ -305,11 +340,13 @@ fn cross(
     v: Vec2,
     vmax: f32,
     amax: f32,
-    (mut a, mut ga): (f32, f32),
-    (mut b, mut gb): (f32, f32),
+    (mut a, mut ga, mut ta): (f32, f32, (f32, f32)),
+    (mut b, mut gb, mut tb): (f32, f32, (f32, f32)),
     mut c: f32,
     best: &mut Best,
-) {
+    goal: Goal,
+    later: f32,
+) -> bool {
     let mut last = 0i8;
     for _ in 0..ALPHA_MAX_ITER {
         let s = (1.0 - c * c).max(0.0).sqrt();
@@ -317,13 +354,14 @@ fn cross(
         best.offer(tx.max(ty), c, s);
         let g = tx - ty;
         if g.abs() <= ALPHA_TOL || !g.is_finite() {
-            return;
+            return settled(goal, best, later);
         }
         // Replace the end with the same sign; Illinois halves the stale end's value when the
         // same end is replaced twice in a row.
         if (g > 0.0) == (ga > 0.0) {
             a = c;
             ga = g;
+            ta = (tx, ty);
             if last == 1 {
                 gb *= 0.5;
             }
@@ -331,13 +369,18 @@ fn cross(
         } else {
             b = c;
             gb = g;
+            tb = (tx, ty);
             if last == -1 {
                 ga *= 0.5;
             }
             last = -1;
         }
         if (b - a).abs() < 1e-7 {
-            return;
+            return settled(goal, best, later);
+        }
+        let floor = ta.0.min(tb.0).max(ta.1.min(tb.1));
+        if settled(goal, best, floor.min(later)) {
+            return true;
         }
         let mut next = if ga.is_finite() && gb.is_finite() {
             a + ga * (b - a) / (ga - gb)
@@ -351,6 +394,7 @@ fn cross(
         }
         c = next;
     }
+    settled(goal, best, later)
 }
 
 /// The α split of [`time_2d`]: (cos α, sin α, time) minimising max(Tx, Ty).
@@ -359,8 +403,11 @@ fn cross(
 /// five intervals on which Tx and Ty are each monotone; on each, the minimum of max(Tx, Ty) is at
 /// a sign change of g = Tx − Ty or at an end. In the common case (no window) that is one
 /// crossing search seeded with the direction from the braking point (exact for a robot at rest).
-#[inline]
-fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32) -> (f32, f32, f32) {
+///
+/// With [`Goal::AtMost`] the search may stop early (see [`cross`]); the time returned is then
+/// only the best found so far, on the right side of the goal's bound.
+#[inline(always)]
+fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32, goal: Goal) -> (f32, f32, f32) {
     let x_idle = d.x == 0.0 && v.x == 0.0;
     let y_idle = d.y == 0.0 && v.y == 0.0;
     if x_idle && y_idle {
@@ -408,15 +455,29 @@ fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32) -> (f32, f32, f32) {
         let en = e.norm();
         let seed = if en > 0.0 { e.x.abs() / en } else { 0.5 };
         let seed = seed.clamp(1e-3, 1.0 - 1e-6);
+        // The ends' axis times (one axis with no share never arrives, the other has the full
+        // limits) bound the search from below; only a decision needs them.
+        let (t0, t1) = match goal {
+            Goal::Optimum => ((f32::INFINITY, 0.0), (0.0, f32::INFINITY)),
+            Goal::AtMost(_) => (
+                (f32::INFINITY, time_1d(d.y, v.y, vmax, amax)),
+                (time_1d(d.x, v.x, vmax, amax), f32::INFINITY),
+            ),
+        };
+        if settled(goal, &best, t0.1.max(t1.0)) {
+            return (best.c, best.s, best.t);
+        }
         cross(
             d,
             v,
             vmax,
             amax,
-            (0.0, f32::INFINITY),
-            (1.0, f32::NEG_INFINITY),
+            (0.0, f32::INFINITY, t0),
+            (1.0, f32::NEG_INFINITY, t1),
             seed,
             &mut best,
+            goal,
+            f32::INFINITY,
         );
     } else {
         pts[n] = (1.0, 0.0);
@@ -433,13 +494,42 @@ fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32) -> (f32, f32, f32) {
             (tx[i], ty[i]) = axis_times(d, v, vmax, amax, c, s);
             best.offer(tx[i].max(ty[i]), c, s);
         }
+        // Lower bounds on what the intervals from i on may still offer (decisions only).
+        let mut later = [f32::INFINITY; 6];
+        if let Goal::AtMost(_) = goal {
+            for i in (0..n - 1).rev() {
+                let floor = tx[i].min(tx[i + 1]).max(ty[i].min(ty[i + 1]));
+                later[i] = later[i + 1].min(floor);
+            }
+            if settled(goal, &best, later[0]) {
+                return (best.c, best.s, best.t);
+            }
+        }
         for i in 0..n - 1 {
             let (a, b) = (pts[i].0, pts[i + 1].0);
             let (ga, gb) = (tx[i] - ty[i], tx[i + 1] - ty[i + 1]);
             // Both axes are monotone on the interval: this bounds max(Tx, Ty) on it from below.
             let floor = tx[i].min(tx[i + 1]).max(ty[i].min(ty[i + 1]));
             if (ga > 0.0) != (gb > 0.0) && b > a && floor < best.t - ALPHA_TOL {
-                cross(d, v, vmax, amax, (a, ga), (b, gb), 0.5 * (a + b), &mut best);
+                let ends = ((a, ga, (tx[i], ty[i])), (b, gb, (tx[i + 1], ty[i + 1])));
+                let c = 0.5 * (a + b);
+                if cross(
+                    d,
+                    v,
+                    vmax,
+                    amax,
+                    ends.0,
+                    ends.1,
+                    c,
+                    &mut best,
+                    goal,
+                    later[i + 1],
+                ) {
+                    break;
+                }
+            }
+            if settled(goal, &best, later[i + 1]) {
+                break;
             }
         }
     }
@@ -452,7 +542,16 @@ fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32) -> (f32, f32, f32) {
 /// The result is an achievable time: it is at most 0.1 ms above the α model's optimum.
 #[inline]
 pub fn time_2d(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> f32 {
-    solve_alpha(p1 - p0, v0, vmax, amax).2
+    solve_alpha(p1 - p0, v0, vmax, amax, Goal::Optimum).2
+}
+
+/// Exactly `time_2d(p0, v0, p1, vmax, amax) <= t`, usually with far fewer evaluations: the same
+/// search, stopped as soon as an evaluated split arrives by `t` or no split it would still try
+/// can (each is bounded from below by the axis times at the ends of its monotone interval).
+/// The interception test of the sweep, where most calls are a clear yes or no.
+#[inline]
+pub fn time_2d_at_most(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32, t: f32) -> bool {
+    solve_alpha(p1 - p0, v0, vmax, amax, Goal::AtMost(t)).2 <= t
 }
 
 /// A cheap lower bound on [`time_2d`] for pruning: the larger of the 1D times along the line to
@@ -496,7 +595,7 @@ pub struct Traj2d {
 impl Traj2d {
     /// Plans the motion of [`time_2d`].
     pub fn plan(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> Self {
-        let (c, s, _) = solve_alpha(p1 - p0, v0, vmax, amax);
+        let (c, s, _) = solve_alpha(p1 - p0, v0, vmax, amax, Goal::Optimum);
         let x = Traj1d::plan(p0.x, v0.x, p1.x, vmax * c, amax * c);
         let y = Traj1d::plan(p0.y, v0.y, p1.y, vmax * s, amax * s);
         Self {
@@ -568,6 +667,40 @@ mod tests {
             println!("speed up to {vel}: {mean} evaluations a call");
             assert!(mean < if vel == 0.0 { 4.0 } else { 12.0 }, "{mean}");
         }
+    }
+
+    /// The decision twin follows the search exactly: over many random cases (moving robots,
+    /// windows, goals at and around the answer) it agrees with `time_2d(..) <= t`, and it is
+    /// cheaper on average.
+    #[test]
+    fn at_most_equals_time_2d_and_is_cheaper() {
+        let mut s = 0x1234_5678u32;
+        let mut r = move |lo: f32, hi: f32| {
+            s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            lo + (hi - lo) * (s >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let (mut full, mut decided, mut n) = (0u32, 0u32, 0u32);
+        for _ in 0..20_000 {
+            let d = Vec2::new(r(-12.0, 12.0), r(-9.0, 9.0));
+            let v = Vec2::new(r(-4.0, 4.0), r(-4.0, 4.0));
+            EVALS.with(|e| e.set(0));
+            let t = time_2d(Vec2::zeros(), v, d, 3.0, 4.5);
+            let evals = EVALS.with(|e| e.get());
+            for goal in [t, t * r(0.9, 1.1), t + r(-1e-3, 1e-3), t * r(0.0, 2.0)] {
+                EVALS.with(|e| e.set(0));
+                let yes = time_2d_at_most(Vec2::zeros(), v, d, 3.0, 4.5, goal);
+                assert_eq!(yes, t <= goal, "d {d:?} v {v:?} t {t} goal {goal}");
+                full += evals;
+                decided += EVALS.with(|e| e.get());
+                n += 1;
+            }
+        }
+        println!(
+            "evaluations a call: full {} decided {}",
+            full as f32 / n as f32,
+            decided as f32 / n as f32
+        );
+        assert!(decided < full, "{decided} vs {full}");
     }
 
     #[test]

@@ -9,7 +9,7 @@
 
 use super::Vec2;
 use super::ball::{ChipBall, StraightBall};
-use super::bangbang::{time_2d, time_2d_lower_bound};
+use super::bangbang::{time_2d, time_2d_at_most, time_2d_lower_bound};
 
 /// Cap on the samples of one path (18 min at 60 Hz): keeps a degenerate `dt` or a ball that
 /// crawls for hours from filling memory.
@@ -151,7 +151,7 @@ pub fn intercept(
         if !s.reachable || time_2d_lower_bound(robot_pos, robot_vel, s.pos, vmax, amax) > tk {
             continue;
         }
-        if time_2d(robot_pos, robot_vel, s.pos, vmax, amax) <= tk {
+        if time_2d_at_most(robot_pos, robot_vel, s.pos, vmax, amax, tk) {
             return Some(Interception {
                 k: k as u32,
                 time: tk,

@@ -23,6 +23,8 @@ use crate::config::KickMode;
 use crate::geometry::Vec2;
 use crate::physics::intercept::MAX_SAMPLES;
 use crate::physics::{BallSample, ChipBall, StraightBall};
+use rayon::prelude::*;
+use std::collections::HashMap;
 
 /// How far (m) a sample may lie from `origin + u · along` (the table's distance on the kick
 /// line `u`): rounding of the direction, the hop points and the sums is about 1e-5 m at most.
@@ -34,7 +36,6 @@ const SAFE_MARGIN: f64 = 1e-3;
 type Key = [u32; 7];
 
 struct Table {
-    key: Key,
     /// Samples below `first` are a chip still hopping (positions from [`ChipBall::pos3`]).
     first: usize,
     /// Rolling distance `distance(i·Δt − t0)` for i ≥ first.
@@ -204,19 +205,29 @@ impl PathTables {
         }
         // Any two points of the field are closer than this: a longer roll has left the field.
         let reach = 2.0 * (frame.bounds.half_length + frame.bounds.half_width) + 1.0;
-        for a in actions {
-            let ball = ball_of(frame, a);
-            let key = ball.key(a);
-            // Tables of one mode and speed are few and neighbours: search from the back.
-            let idx = match tables.iter().rposition(|t| t.key == key) {
-                Some(i) => i,
-                None => {
-                    tables.push(Self::table(frame, a, &ball, key, reach));
-                    tables.len() - 1
-                }
-            };
-            of_action.push(idx as u32);
+        // Keys in parallel, tables numbered by first appearance, then built in parallel: each
+        // is made by the first action with its key (whose along-line distances it holds
+        // exactly), so the tables do not depend on the number of threads.
+        let keys: Vec<Key> = actions
+            .par_iter()
+            .map(|a| ball_of(frame, a).key(a))
+            .collect();
+        let mut number: HashMap<Key, u32> = HashMap::new();
+        let mut makers = Vec::new();
+        for (i, key) in keys.iter().enumerate() {
+            let idx = *number.entry(*key).or_insert_with(|| {
+                makers.push(i);
+                (makers.len() - 1) as u32
+            });
+            of_action.push(idx);
         }
+        tables = makers
+            .par_iter()
+            .map(|&i| {
+                let a = &actions[i];
+                Self::table(frame, a, &ball_of(frame, a), reach)
+            })
+            .collect();
         Self {
             tables,
             of_action,
@@ -224,10 +235,9 @@ impl PathTables {
         }
     }
 
-    fn table(frame: &Frame, a: &Action, ball: &Ball, key: Key, reach: f32) -> Table {
+    fn table(frame: &Frame, a: &Action, ball: &Ball, reach: f32) -> Table {
         let dt = frame.dt;
         let mut t = Table {
-            key,
             first: usize::MAX,
             dist: Vec::new(),
             along: Vec::new(),
