@@ -23,7 +23,10 @@ use super::frame::{Frame, Hit, Outcome};
 use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
-use crate::physics::{time_1d, time_2d, time_2d_at_most, time_2d_lower_bound};
+use crate::physics::{
+    time_1d, time_2d, time_2d_at_most, time_2d_at_most_split, time_2d_lower_bound,
+    time_2d_split_lower_bound,
+};
 use rayon::prelude::*;
 
 mod paths;
@@ -114,14 +117,34 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 }
 
 /// Exactly `time_2d_lower_bound(..) <= tk && time_2d(..) <= tk` (the acceptance test of
-/// `physics::intercept`); the cheap lower bound settles most calls.
+/// `physics::intercept`); the cheap lower bounds settle most calls.
+///
+/// `warm` carries cos α of the split last tried for this robot (a neighbouring sample): the
+/// time at that split bounds this one from below and settles most near misses with one
+/// evaluation; the early-deciding twin of the α search settles the rest exactly.
 #[inline]
-fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> bool {
+fn reaches_by(
+    p0: Vec2,
+    v: Vec2,
+    p1: Vec2,
+    vmax: f32,
+    amax: f32,
+    tk: f32,
+    warm: &mut Option<f32>,
+) -> bool {
     if time_2d_lower_bound(p0, v, p1, vmax, amax) > tk {
         return false;
     }
-    // Physics' own early-deciding twin of the α search: exactly `time_2d(..) <= tk`.
-    time_2d_at_most(p0, v, p1, vmax, amax, tk)
+    if let Some(c) = *warm {
+        if time_2d_split_lower_bound(p0, v, p1, vmax, amax, c).is_some_and(|lb| lb > tk) {
+            return false;
+        }
+    }
+    let (yes, c) = time_2d_at_most_split(p0, v, p1, vmax, amax, tk);
+    if c.is_some() {
+        *warm = c;
+    }
+    yes
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -151,6 +174,7 @@ fn scan(
     r: &super::frame::SweepRobot,
     start: usize,
     end: usize,
+    warm: &mut Option<f32>,
 ) -> Option<Hit> {
     // Where the robot would stop along the line if it braked now, relative to it.
     let stop = b.v_along * b.v_along.abs() / (2.0 * r.amax);
@@ -167,7 +191,7 @@ fn scan(
             continue;
         }
         let p = path.pos(k);
-        if reaches_by(r.pos, r.vel, p, r.vmax, r.amax, tk) {
+        if reaches_by(r.pos, r.vel, p, r.vmax, r.amax, tk, warm) {
             return Some(Hit {
                 id: b.id,
                 k: k as u32,
@@ -184,6 +208,10 @@ fn scan(
 /// usually bounds every other robot's search at once. The order of the visits changes nothing
 /// in the answer (each robot is only cut where it provably cannot beat the best so far); it is
 /// updated to this action's winner.
+///
+/// Two rounds: the path's samples, then (only when no robot reaches any of them) the ball at
+/// rest. A rest hit of a robot that misses every sample has T > (n − 1)·Δt, so k ≥ n: it loses
+/// to any sample hit, and its exact time is only worth computing when there is none.
 fn first_of_team(
     frame: &Frame,
     path: &Path,
@@ -195,108 +223,107 @@ fn first_of_team(
         return None;
     }
     let first = hint.filter(|&i| i < team.len());
+    let order = first
+        .into_iter()
+        .chain((0..team.len()).filter(|&i| Some(i) != first));
     let mut best: Option<Hit> = None;
     let mut winner = None;
-    if let Some(i) = first {
-        best = search_robot(frame, path, &team[i], None);
-        if best.is_some() {
-            winner = Some(i);
-        }
-    }
-    for (i, b) in team.iter().enumerate() {
-        if Some(i) == first {
-            continue;
-        }
-        if let Some(h) = best {
-            // Sorted by (k_min, id): this robot and every later one lose.
-            if (b.k_min, b.id) > (h.k, h.id) {
-                break;
+    let mut visit = |best: &mut Option<Hit>,
+                     search: &dyn Fn(&LineBound, Option<Hit>) -> Option<Hit>| {
+        for i in order.clone() {
+            let b = &team[i];
+            if let Some(h) = *best {
+                // Sorted by (k_min, id): this robot and every later one lose (the hint, out
+                // of order, comes first, before there is a best).
+                if (b.k_min, b.id) > (h.k, h.id) {
+                    break;
+                }
+            }
+            if let Some(h) = search(b, *best) {
+                *best = Some(h);
+                winner = Some(i);
             }
         }
-        if let Some(h) = search_robot(frame, path, b, best) {
-            best = Some(h);
-            winner = Some(i);
-        }
+    };
+    visit(&mut best, &|b, best| search_samples(frame, path, b, best));
+    if best.is_none() && path.last_at_rest && path.reach[path.n - 1] {
+        visit(&mut best, &|b, best| search_rest(frame, path, b, best));
     }
     *hint = winner;
     best
 }
 
-/// The first interception of robot `b` if it beats `best` (earlier step, or the same step and
+/// The first sample robot `b` reaches if it beats `best` (earlier step, or the same step and
 /// a lower id); `None` when it provably does not.
 #[inline]
-fn search_robot(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> Option<Hit> {
-    let n = path.n;
+fn search_samples(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> Option<Hit> {
     let along = path.along;
     let dt = frame.dt;
-    {
-        // Steps at or beyond this cannot win; u64 avoids overflow at u32::MAX.
-        let bound: u64 = match best {
-            Some(h) => {
-                if (b.k_min, b.id) > (h.k, h.id) {
-                    return None;
-                }
-                h.k as u64 + (b.id < h.id) as u64
+    // Steps at or beyond this cannot win; u64 avoids overflow at u32::MAX.
+    let bound: u64 = match best {
+        Some(h) => {
+            if (b.k_min, b.id) > (h.k, h.id) {
+                return None;
             }
-            None => u64::MAX,
-        };
-        let r = &frame.robots[b.robot];
-        let start = b.k_min as usize;
-        let end = (bound.min(n as u64)) as usize; // exclusive
-        let mut found = None;
-        // Where the robot would stop along the line if it braked now: time_1d is smallest
-        // there and grows on both sides, so over a block of samples (along-line distances
-        // s_lo..s_hi, monotone in k) the bound is smallest at the clamp of this point.
-        let x_stop = b.along + b.v_along * b.v_along.abs() / (2.0 * r.amax);
-        let mut k = start;
-        while k < end {
-            let block_end = (k + BLOCK).min(end);
-            let (s_lo, s_hi) = (
-                along[k].min(along[block_end - 1]),
-                along[k].max(along[block_end - 1]),
-            );
-            let x = x_stop.max(s_lo - ALONG_PAD).min(s_hi + ALONG_PAD);
-            let t_last = (block_end - 1) as f32 * dt;
-            if shrink(time_1d(x - b.along, b.v_along, b.vcap, r.amax)) > t_last {
-                k = block_end;
-                continue;
-            }
-            if let Some(h) = scan(frame, path, b, r, k, block_end) {
-                found = Some(h);
-                break;
-            }
-            k = block_end;
+            h.k as u64 + (b.id < h.id) as u64
         }
-        if found.is_none() && bound >= n as u64 {
-            // Every path step is ruled out: the ball at rest may still be reached (the
-            // definition in physics::intercept).
-            if path.last_at_rest && path.reach[n - 1] {
-                let last_pos = path.pos(n - 1);
-                // The k below is at least ceil(T/dt); it beats `bound` only if
-                // (bound − 1)·dt ≥ T, which the bound and then the decision twin settle
-                // before the exact time is needed.
-                let hopeless = bound != u64::MAX && {
-                    let t_last = (bound - 1) as f32 * dt;
-                    rest_lower_bound(r, last_pos, b.vcap) > t_last
-                        || !time_2d_at_most(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last)
-                };
-                if !hopeless {
-                    let t = time_2d(r.pos, r.vel, last_pos, r.vmax, r.amax);
-                    let k_rest = (n - 1) as u32;
-                    let mut k = ((t / dt).ceil() as u32).max(k_rest);
-                    if (k as f32) * dt < t {
-                        k = k.saturating_add(1);
-                    }
-                    if (k as u64) < bound {
-                        found = Some(Hit {
-                            id: b.id,
-                            k,
-                            point: last_pos,
-                        });
-                    }
-                }
+        None => u64::MAX,
+    };
+    let r = &frame.robots[b.robot];
+    let end = (bound.min(path.n as u64)) as usize; // exclusive
+    // Where the robot would stop along the line if it braked now: time_1d is smallest there
+    // and grows on both sides, so over a block of samples (along-line distances s_lo..s_hi,
+    // monotone in k) the bound is smallest at the clamp of this point.
+    let x_stop = b.along + b.v_along * b.v_along.abs() / (2.0 * r.amax);
+    let mut k = b.k_min as usize;
+    let mut warm = None;
+    while k < end {
+        let block_end = (k + BLOCK).min(end);
+        let (s_lo, s_hi) = (
+            along[k].min(along[block_end - 1]),
+            along[k].max(along[block_end - 1]),
+        );
+        let x = x_stop.max(s_lo - ALONG_PAD).min(s_hi + ALONG_PAD);
+        let t_last = (block_end - 1) as f32 * dt;
+        if shrink(time_1d(x - b.along, b.v_along, b.vcap, r.amax)) <= t_last {
+            if let Some(h) = scan(frame, path, b, r, k, block_end, &mut warm) {
+                return Some(h);
             }
         }
-        found
+        k = block_end;
     }
+    None
+}
+
+/// Robot `b` reaching the ball at rest (the last sample), as `physics::intercept` defines it,
+/// if that beats `best`; for a robot that reaches no sample of the path.
+#[inline]
+fn search_rest(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> Option<Hit> {
+    let bound: u64 = match best {
+        Some(h) => h.k as u64 + (b.id < h.id) as u64,
+        None => u64::MAX,
+    };
+    let (n, dt) = (path.n, frame.dt);
+    let r = &frame.robots[b.robot];
+    let last_pos = path.pos(n - 1);
+    // The k below is at least ceil(T/dt); it beats `bound` only if (bound − 1)·dt ≥ T, which
+    // the bound and then the decision twin settle before the exact time is needed.
+    let hopeless = bound != u64::MAX && {
+        let t_last = (bound - 1) as f32 * dt;
+        rest_lower_bound(r, last_pos, b.vcap) > t_last
+            || !time_2d_at_most(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last)
+    };
+    if hopeless {
+        return None;
+    }
+    let t = time_2d(r.pos, r.vel, last_pos, r.vmax, r.amax);
+    let mut k = ((t / dt).ceil() as u32).max((n - 1) as u32);
+    if (k as f32) * dt < t {
+        k = k.saturating_add(1);
+    }
+    ((k as u64) < bound).then_some(Hit {
+        id: b.id,
+        k,
+        point: last_pos,
+    })
 }
