@@ -151,19 +151,6 @@ proptest! {
     }
 
     #[test]
-    fn split_lower_bound_never_exceeds_time_2d(p0 in vec2(6.0), v0 in vec2(4.0), p1 in vec2(6.0), c in 0.001f32..0.999) {
-        let t = time_2d(p0, v0, p1, VMAX, AMAX);
-        if let Some(lb) = time_2d_split_lower_bound(p0, v0, p1, VMAX, AMAX, c) {
-            prop_assert!(lb <= t, "lb {lb} > t {t} at c {c}");
-        }
-        // At the split the search settles on, the bound is nearly the time itself.
-        let (_, best_c) = time_2d_at_most_split(p0, v0, p1, VMAX, AMAX, 0.0);
-        if let (Some(bc), Some(lb)) = (best_c, best_c.and_then(|bc| time_2d_split_lower_bound(p0, v0, p1, VMAX, AMAX, bc))) {
-            prop_assert!(lb <= t && lb >= t * 0.99 - 1e-3, "lb {lb} t {t} at the best c {bc}");
-        }
-    }
-
-    #[test]
     fn lower_bound_never_exceeds_time_2d(p0 in vec2(6.0), v0 in vec2(4.0), p1 in vec2(6.0)) {
         let t = time_2d(p0, v0, p1, VMAX, AMAX);
         let lb = time_2d_lower_bound(p0, v0, p1, VMAX, AMAX);

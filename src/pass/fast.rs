@@ -23,10 +23,7 @@ use super::frame::{Frame, Hit, Outcome};
 use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
-use crate::physics::{
-    time_1d, time_2d, time_2d_at_most, time_2d_at_most_split, time_2d_lower_bound,
-    time_2d_split_lower_bound,
-};
+use crate::physics::{time_1d, time_2d, time_2d_at_most, time_2d_lower_bound};
 use rayon::prelude::*;
 
 mod paths;
@@ -117,34 +114,11 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 }
 
 /// Exactly `time_2d_lower_bound(..) <= tk && time_2d(..) <= tk` (the acceptance test of
-/// `physics::intercept`); the cheap lower bounds settle most calls.
-///
-/// `warm` carries cos α of the split last tried for this robot (a neighbouring sample): the
-/// time at that split bounds this one from below and settles most near misses with one
-/// evaluation; the early-deciding twin of the α search settles the rest exactly.
+/// `physics::intercept`); the cheap lower bound settles most calls, physics' early-deciding
+/// twin of the α search the rest.
 #[inline]
-fn reaches_by(
-    p0: Vec2,
-    v: Vec2,
-    p1: Vec2,
-    vmax: f32,
-    amax: f32,
-    tk: f32,
-    warm: &mut Option<f32>,
-) -> bool {
-    if time_2d_lower_bound(p0, v, p1, vmax, amax) > tk {
-        return false;
-    }
-    if let Some(c) = *warm {
-        if time_2d_split_lower_bound(p0, v, p1, vmax, amax, c).is_some_and(|lb| lb > tk) {
-            return false;
-        }
-    }
-    let (yes, c) = time_2d_at_most_split(p0, v, p1, vmax, amax, tk);
-    if c.is_some() {
-        *warm = c;
-    }
-    yes
+fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> bool {
+    time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk && time_2d_at_most(p0, v, p1, vmax, amax, tk)
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -174,7 +148,6 @@ fn scan(
     r: &super::frame::SweepRobot,
     start: usize,
     end: usize,
-    warm: &mut Option<f32>,
 ) -> Option<Hit> {
     // Where the robot would stop along the line if it braked now, relative to it.
     let stop = b.v_along * b.v_along.abs() / (2.0 * r.amax);
@@ -191,7 +164,7 @@ fn scan(
             continue;
         }
         let p = path.pos(k);
-        if reaches_by(r.pos, r.vel, p, r.vmax, r.amax, tk, warm) {
+        if reaches_by(r.pos, r.vel, p, r.vmax, r.amax, tk) {
             return Some(Hit {
                 id: b.id,
                 k: k as u32,
@@ -276,7 +249,6 @@ fn search_samples(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) 
     // monotone in k) the bound is smallest at the clamp of this point.
     let x_stop = b.along + b.v_along * b.v_along.abs() / (2.0 * r.amax);
     let mut k = b.k_min as usize;
-    let mut warm = None;
     while k < end {
         let block_end = (k + BLOCK).min(end);
         let (s_lo, s_hi) = (
@@ -286,7 +258,7 @@ fn search_samples(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) 
         let x = x_stop.max(s_lo - ALONG_PAD).min(s_hi + ALONG_PAD);
         let t_last = (block_end - 1) as f32 * dt;
         if shrink(time_1d(x - b.along, b.v_along, b.vcap, r.amax)) <= t_last {
-            if let Some(h) = scan(frame, path, b, r, k, block_end, &mut warm) {
+            if let Some(h) = scan(frame, path, b, r, k, block_end) {
                 return Some(h);
             }
         }

@@ -551,49 +551,7 @@ pub fn time_2d(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> f32 {
 /// The interception test of the sweep, where most calls are a clear yes or no.
 #[inline]
 pub fn time_2d_at_most(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32, t: f32) -> bool {
-    time_2d_at_most_split(p0, v0, p1, vmax, amax, t).0
-}
-
-/// [`time_2d_at_most`], also giving cos α of the best split it evaluated (None when it
-/// evaluated none): a warm start for [`time_2d_split_lower_bound`] at a nearby target.
-#[inline]
-pub fn time_2d_at_most_split(
-    p0: Vec2,
-    v0: Vec2,
-    p1: Vec2,
-    vmax: f32,
-    amax: f32,
-    t: f32,
-) -> (bool, Option<f32>) {
-    let (c, _, best) = solve_alpha(p1 - p0, v0, vmax, amax, Goal::AtMost(t));
-    (best <= t, best.is_finite().then_some(c))
-}
-
-/// A lower bound on [`time_2d`] from a single split c = cos α (0 < c < 1): where neither
-/// axis has a window (see [`axis_window`]) Tx falls and Ty rises with c, so the optimum, where
-/// they cross, is at least the smaller of the two at any c; near the optimum's split the bound
-/// is nearly the time itself. None where a window makes an axis non-monotone (or an axis is
-/// idle). Shrunk like the search's own floors against rounding.
-#[inline]
-pub fn time_2d_split_lower_bound(
-    p0: Vec2,
-    v0: Vec2,
-    p1: Vec2,
-    vmax: f32,
-    amax: f32,
-    c: f32,
-) -> Option<f32> {
-    let (d, v) = (p1 - p0, v0);
-    let idle = |d: f32, v: f32| d == 0.0 && v == 0.0;
-    if idle(d.x, v.x) || idle(d.y, v.y) || !(c > 0.0 && c < 1.0) {
-        return None;
-    }
-    if axis_window(d.x, v.x, vmax, amax).is_some() || axis_window(d.y, v.y, vmax, amax).is_some() {
-        return None;
-    }
-    let s = (1.0 - c * c).max(0.0).sqrt();
-    let (tx, ty) = axis_times(d, v, vmax, amax, c, s);
-    Some(settled_floor(tx.min(ty)))
+    solve_alpha(p1 - p0, v0, vmax, amax, Goal::AtMost(t)).2 <= t
 }
 
 /// A cheap lower bound on [`time_2d`] for pruning: the larger of the 1D times along the line to
