@@ -238,6 +238,8 @@ pub struct KickConfig {
     pub flat_max_speed: f32,
     pub min_speed: f32,
     pub chip_max_speed: f32,
+    /// Ball speed leaving the kicker per m/s of kick command (the kicker's loss).
+    pub efficiency: f32,
 }
 
 impl Default for KickConfig {
@@ -246,6 +248,7 @@ impl Default for KickConfig {
             flat_max_speed: 6.5,
             min_speed: 0.5,
             chip_max_speed: 5.0,
+            efficiency: 0.975,
         }
     }
 }
@@ -926,6 +929,12 @@ impl Config {
             "kick.min_speed",
             "must not exceed the flat and chip limits".into(),
         );
+        let e = self.kick.efficiency;
+        check(
+            e > 0.0 && e <= 1.0,
+            "kick.efficiency",
+            format!("must be in (0, 1], is {e}"),
+        );
         let k = self.ball.k_switch;
         check(
             k > 0.0 && k <= 1.0,
@@ -1074,6 +1083,12 @@ impl Config {
                 gravity: c.gravity,
             },
         }
+    }
+
+    /// The kick command (m/s) that makes the ball leave at `ball_speed`: the models, the sweep
+    /// and the skills all reason in ball speeds; the kicker loses `kick.efficiency`.
+    pub fn kick_command_speed(&self, ball_speed: f32) -> f32 {
+        ball_speed / self.kick.efficiency
     }
 
     /// Our robots' motion limits (`[robot]`).

@@ -263,6 +263,22 @@ fn stop_figures_at_1_2_4_mps() {
     }
 }
 
+/// grSim's figure (protocols.md): a 4 m/s flat pass goes 5.89 m and stops after 4.06 s. The
+/// figure is for a 4 m/s kick *command*: the ball leaves at `kick.efficiency` of it (the same
+/// kicker loss that turns 12 m/s into 11.7), and from there the fitted model (10.3 / 0.70 / 5/7)
+/// holds it within 1 %.
+#[test]
+fn grsim_four_metre_per_second_pass() {
+    let config = tikitaka::config::Config::default();
+    let p = config.ball_params();
+    let command = 4.0;
+    let ball_speed = command * config.kick.efficiency;
+    assert!((config.kick_command_speed(ball_speed) - command).abs() < 1e-6);
+    let b = StraightBall::kicked(&p, Vec2::zeros(), Vec2::new(ball_speed, 0.0));
+    assert!((b.stop_distance() / 5.89 - 1.0).abs() < 0.01, "{}", b.stop_distance());
+    assert!((b.stop_time() / 4.06 - 1.0).abs() < 0.01, "{}", b.stop_time());
+}
+
 /// grSim's recorded ball (shared/data/grsim/vision_10s.json): once rolling, the model predicts
 /// where and when it is. Timeline points: t = 1.1 s (-4.748, -2.153) at 2.108 m/s, at rest at
 /// (-1.621, -1.526) by ≈4.1 s; t = 7.5 s (2.52, 2.5) at 1.844 m/s, t = 9.9 s x = 4.932 at 0.197.
