@@ -327,6 +327,9 @@ pub struct PassConfig {
     pub dt: f32,
     pub max_robots: u32,
     pub margin: f32,
+    pub edge_margin: f32,
+    pub edge_margin_per_m: f32,
+    pub robust_directions: bool,
     pub goalie_receives_in_defense_area: bool,
 }
 
@@ -340,6 +343,9 @@ impl Default for PassConfig {
             dt: 1.0 / 60.0,
             max_robots: 24,
             margin: 0.1,
+            edge_margin: 0.1,
+            edge_margin_per_m: 0.035,
+            robust_directions: true,
             goalie_receives_in_defense_area: false,
         }
     }
@@ -984,11 +990,13 @@ impl Config {
             "pass.max_robots",
             format!("must be 1..=32, is {}", p.max_robots),
         );
-        check(
-            p.margin >= 0.0,
-            "pass.margin",
-            format!("must be >= 0, is {}", p.margin),
-        );
+        for (key, v) in [
+            ("pass.margin", p.margin),
+            ("pass.edge_margin", p.edge_margin),
+            ("pass.edge_margin_per_m", p.edge_margin_per_m),
+        ] {
+            check(v >= 0.0, key, format!("must be >= 0, is {v}"));
+        }
         let t = &self.tracker;
         for (key, v) in [
             ("tracker.max_clock_skew", t.max_clock_skew),

@@ -275,8 +275,16 @@ fn grsim_four_metre_per_second_pass() {
     let ball_speed = command * config.kick.efficiency;
     assert!((config.kick_command_speed(ball_speed) - command).abs() < 1e-6);
     let b = StraightBall::kicked(&p, Vec2::zeros(), Vec2::new(ball_speed, 0.0));
-    assert!((b.stop_distance() / 5.89 - 1.0).abs() < 0.01, "{}", b.stop_distance());
-    assert!((b.stop_time() / 4.06 - 1.0).abs() < 0.01, "{}", b.stop_time());
+    assert!(
+        (b.stop_distance() / 5.89 - 1.0).abs() < 0.01,
+        "{}",
+        b.stop_distance()
+    );
+    assert!(
+        (b.stop_time() / 4.06 - 1.0).abs() < 0.01,
+        "{}",
+        b.stop_time()
+    );
 }
 
 /// grSim's recorded ball (shared/data/grsim/vision_10s.json): once rolling, the model predicts

@@ -44,6 +44,12 @@ pub struct Frame {
     pub robot_height: f32,
     /// The margin in whole steps: an opponent must need at least this many more steps.
     pub margin_steps: u32,
+    /// `[pass] edge_margin` and `edge_margin_per_m`: how far a feasible point keeps from the
+    /// field lines and the defense areas.
+    pub edge_margin: f32,
+    pub edge_margin_per_m: f32,
+    /// `[pass] robust_directions`: see [`super::judge_all`].
+    pub robust_directions: bool,
     pub goalie_in_defense_area: bool,
     pub features: FeatureContext,
 }
@@ -119,6 +125,9 @@ impl Frame {
             dt: config.pass.dt,
             robot_height: config.robot.height,
             margin_steps: margin_steps(config.pass.margin, config.pass.dt),
+            edge_margin: config.pass.edge_margin,
+            edge_margin_per_m: config.pass.edge_margin_per_m,
+            robust_directions: config.pass.robust_directions,
             goalie_in_defense_area: config.pass.goalie_receives_in_defense_area,
             features: FeatureContext {
                 field,
@@ -227,11 +236,12 @@ impl Frame {
             }
         }
         let p = ours.point;
-        if !self.bounds.contains(p) || self.field.in_their_defense_area(p, 0.0) {
+        let m = self.edge_margin + self.edge_margin_per_m * (p - self.origin).norm();
+        if !self.field.contains(p, -m) || self.field.in_their_defense_area(p, m) {
             return None;
         }
         let goalie_ok = self.goalie_in_defense_area && self.goalie == Some(ours.id);
-        if self.field.in_our_defense_area(p, 0.0) && !goalie_ok {
+        if !goalie_ok && self.field.in_our_defense_area(p, m) {
             return None;
         }
         let time = ours.k as f32 * self.dt;

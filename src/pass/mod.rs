@@ -205,12 +205,47 @@ impl Sweeper {
 }
 
 /// The CACOPs of all outcomes, in grid order.
+///
+/// With `[pass] robust_directions`, a CACOP also needs its receiver to get the ball first (by
+/// the margin) when the same kick goes one grid direction to either side (2.8° at 128
+/// directions, about the 2σ of a kicker's direction error): a pass that only works when the
+/// kick is exact is lost to the first slightly crooked kick.
 pub fn judge_all(frame: &Frame, actions: &[Action], outcomes: &[Outcome]) -> Vec<Cacop> {
     use rayon::prelude::*;
+    let dirs = actions.iter().map(|a| a.dir_index + 1).max().unwrap_or(0) as usize;
+    let speeds = actions.iter().map(|a| a.speed_index + 1).max().unwrap_or(0) as usize;
+    // The same mode and speed, direction d (grid order: mode blocks × directions × speeds).
+    let neighbour = |i: usize, d: usize| -> Option<usize> {
+        let a = &actions[i];
+        let base = i.checked_sub(a.dir_index as usize * speeds + a.speed_index as usize)?;
+        let j = base + d * speeds + a.speed_index as usize;
+        let b = actions.get(j)?;
+        (b.mode == a.mode && b.dir_index as usize == d && b.speed_index == a.speed_index)
+            .then_some(j)
+    };
+    let holds = |j: usize, receiver: u32| {
+        outcomes[j].ours.is_some_and(|h| {
+            h.id == receiver
+                && outcomes[j]
+                    .theirs
+                    .is_none_or(|t| t.k as u64 >= h.k as u64 + frame.margin_steps as u64)
+        })
+    };
     actions
         .par_iter()
         .zip(outcomes)
         .enumerate()
-        .filter_map(|(i, (a, o))| frame.judge(i, a, o))
+        .filter_map(|(i, (a, o))| {
+            let c = frame.judge(i, a, o)?;
+            if frame.robust_directions && dirs > 2 {
+                let d = a.dir_index as usize;
+                for n in [(d + dirs - 1) % dirs, (d + 1) % dirs] {
+                    if neighbour(i, n).is_some_and(|j| !holds(j, c.receiver)) {
+                        return None;
+                    }
+                }
+            }
+            Some(c)
+        })
         .collect()
 }

@@ -387,12 +387,41 @@ fn execute(
                 if r.id == leader {
                     continue;
                 }
-                if let Some(i) =
-                    intercept(rest, dt, r.pos, r.vel, ours_lim.vel_max, ours_lim.acc_max)
-                {
-                    if r.id == cacop.receiver || tgt.is_some() || (i.point - planned).norm() < 1.0 {
-                        *tgt = Some(i.point);
+                match intercept(rest, dt, r.pos, r.vel, ours_lim.vel_max, ours_lim.acc_max) {
+                    Some(i) => {
+                        if r.id == cacop.receiver
+                            || tgt.is_some()
+                            || (i.point - planned).norm() < 1.0
+                        {
+                            *tgt = Some(i.point);
+                        }
                     }
+                    // The centre cannot get onto the real ball in time (the kick went off
+                    // by a degree or two): the body may still be put into its path, within
+                    // reach of the ball, at the first sample it can get to in time.
+                    None if r.id == cacop.receiver => {
+                        let reach_in = 0.8 * reach;
+                        let body = rest
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, s)| s.reachable)
+                            .find_map(|(j, s)| {
+                                let off = r.pos - s.pos;
+                                let d = off.norm();
+                                let q = if d > reach_in {
+                                    s.pos + off / d * reach_in
+                                } else {
+                                    r.pos
+                                };
+                                let t =
+                                    time_2d(r.pos, r.vel, q, ours_lim.vel_max, ours_lim.acc_max);
+                                (t <= j as f32 * dt).then_some(q)
+                            });
+                        if body.is_some() {
+                            *tgt = body;
+                        }
+                    }
+                    None => {}
                 }
             }
             if params.defenders == Defenders::Active {
@@ -490,7 +519,9 @@ mod tests {
 
     #[test]
     fn body_check_drops_passes_that_run_into_a_defender() {
-        let config = Config::builtin().unwrap();
+        let mut config = Config::builtin().unwrap();
+        // The body check alone: the robust-direction test would drop the pass as well.
+        config.pass.robust_directions = false;
         let mut sweeper = Sweeper::with_backend(&config, SweepBackend::Cpu);
         // A defender 8 cm off the straight line to robot 1: its body blocks the direct pass.
         let w = scene(Vec2::new(-0.5, 0.08));
@@ -509,6 +540,17 @@ mod tests {
             "the sweep keeps a direct pass past the body"
         );
         assert!(!safe.iter().any(through), "the body check removes it");
+        // A kick one grid direction (2.8°) towards the defender is its ball: with
+        // robust_directions the sweep itself drops the direct pass.
+        let robust = Config::builtin().unwrap();
+        assert!(robust.pass.robust_directions);
+        let mut sweeper = Sweeper::with_backend(&robust, SweepBackend::Cpu);
+        let kept = sweeper.sweep(&w, 0).unwrap().cacops;
+        assert!(!kept.iter().any(through), "robust directions drop it");
+        assert!(
+            kept.iter().any(|c| c.receiver == 1),
+            "other passes to 1 stay"
+        );
         // Far off the lines it removes only passes towards it; with no opponent, nothing.
         let w = scene(Vec2::new(-0.5, 3.5));
         let all = sweeper.sweep(&w, 0).unwrap().cacops;
