@@ -345,7 +345,7 @@ impl Default for PassConfig {
             margin: 0.1,
             edge_margin: 0.1,
             edge_margin_per_m: 0.035,
-            robust_directions: true,
+            robust_directions: false,
             goalie_receives_in_defense_area: false,
         }
     }

@@ -96,6 +96,10 @@ pub struct FourArgs {
     /// Keep CACOPs whose ball passes within an opponent's reach (no body check).
     #[arg(long)]
     pub no_body_check: bool,
+    /// Play the feasible set without `[pass] robust_directions` (on here by default: the
+    /// experiment only passes, so it plays the passes that survive a crooked kick).
+    #[arg(long)]
+    pub no_robust_directions: bool,
     /// Print JSON (one object, or an array for `--scorer both`).
     #[arg(long)]
     pub json: bool,
@@ -110,6 +114,9 @@ pub fn run(cmd: EvalCommand, config: &Config) -> anyhow::Result<()> {
 }
 
 pub fn four(a: FourArgs, config: &Config) -> anyhow::Result<()> {
+    let mut config = config.clone();
+    config.pass.robust_directions = !a.no_robust_directions;
+    let config = &config;
     let c = &config.score;
     let mut params = EpisodeParams::new(a.defenders);
     params.dir_noise = a.dir_noise_deg.to_radians();

@@ -542,8 +542,8 @@ mod tests {
         assert!(!safe.iter().any(through), "the body check removes it");
         // A kick one grid direction (2.8°) towards the defender is its ball: with
         // robust_directions the sweep itself drops the direct pass.
-        let robust = Config::builtin().unwrap();
-        assert!(robust.pass.robust_directions);
+        let mut robust = Config::builtin().unwrap();
+        robust.pass.robust_directions = true;
         let mut sweeper = Sweeper::with_backend(&robust, SweepBackend::Cpu);
         let kept = sweeper.sweep(&w, 0).unwrap().cacops;
         assert!(!kept.iter().any(through), "robust directions drop it");
