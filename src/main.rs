@@ -60,7 +60,7 @@ enum Command {
     Model(tikitaka::cli::model::ModelArgs),
     /// Pictures: `heatmap intercept` (the paper's Fig. 2/3), `heatmap feasible` (Fig. 5).
     Heatmap(tikitaka::cli::heatmap::HeatmapArgs),
-    /// Train the pass scorer (deep Q-learning in self-play).
+    /// Train the pass scorer (deep Q-learning in self-play, or offline from SSL logs).
     #[command(subcommand)]
     Train(tikitaka::cli::train::TrainCommand),
     /// The paper's experiments: `eval 4v4` (passing), `eval passscore` (Fig. 6).

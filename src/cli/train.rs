@@ -1,6 +1,8 @@
 //! `tikitaka train selfplay`: deep Q-learning of the pass scorer in the embedded 4 v 4 world.
+//! `tikitaka train offline LOG…`: the same learner fitted on the decisions found in SSL logs.
 
 use crate::config::Config;
+use crate::score::offline::{self, OfflineParams, Teams};
 use crate::score::{mlp, selfplay};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -11,6 +13,38 @@ pub enum TrainCommand {
     /// Alternate ε-greedy self-play episodes (parallel over the cores) with Q fitting; write
     /// the model and the learning curve (CSV and PNG).
     Selfplay(SelfplayArgs),
+    /// Replay SSL log files (plain or .gz; `match --record` writes them) through the tracker,
+    /// find each kick, who got the ball and the CACOP that matches it, and fit Q on the
+    /// transitions; write the model.
+    Offline(OfflineArgs),
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct OfflineArgs {
+    /// SSL log files (official format, plain or gzip).
+    #[arg(required = true, value_name = "LOG")]
+    pub logs: Vec<PathBuf>,
+    /// Model file to write [default: score.model].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Seed of the network's initial weights and of the replay sampling (overrides score.seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Gradient steps.
+    #[arg(long, default_value_t = 2000)]
+    pub fit_steps: usize,
+    /// Loss curve CSV (`step,mean_loss`, one row per 50 steps).
+    #[arg(long)]
+    pub curve: Option<PathBuf>,
+    /// Whose kicks are learnt from (the field is turned for the team attacking −x).
+    #[arg(long, value_enum, default_value = "both")]
+    pub team: Teams,
+    /// Continue from this model file instead of fresh weights (score.hidden architecture).
+    #[arg(long)]
+    pub init: Option<PathBuf>,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Clone, clap::Args)]
@@ -41,6 +75,7 @@ pub struct SelfplayArgs {
 pub fn run(cmd: TrainCommand, config: &Config) -> anyhow::Result<()> {
     match cmd {
         TrainCommand::Selfplay(a) => selfplay_cmd(a, config),
+        TrainCommand::Offline(a) => offline_cmd(a, config),
     }
 }
 
@@ -88,4 +123,96 @@ pub fn selfplay_cmd(a: SelfplayArgs, config: &Config) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+pub fn offline_cmd(a: OfflineArgs, config: &Config) -> anyhow::Result<()> {
+    let mut config = config.clone();
+    if let Some(s) = a.seed {
+        config.score.seed = s;
+    }
+    let out = a.out.clone().unwrap_or_else(|| config.score.model.clone());
+    let init = match &a.init {
+        Some(p) => Some(mlp::load(p, &config.score.hidden)?.export()),
+        None => None,
+    };
+    let params = OfflineParams::new(&config, a.team);
+    let t0 = std::time::Instant::now();
+    let trained = offline::train(&a.logs, &config, &params, a.fit_steps, init.as_ref())?;
+    let seconds = t0.elapsed().as_secs_f64();
+    mlp::save(trained.dqn.model(), &out)?;
+    if let Some(curve) = &a.curve {
+        std::fs::write(curve, offline::loss_csv(&trained.losses, 50))
+            .with_context(|| format!("cannot write {}", curve.display()))?;
+    }
+    let s = &trained.stats;
+    let mean_loss = mean(&trained.losses);
+    let tail = &trained.losses[trained.losses.len().saturating_sub(100)..];
+    if a.json {
+        let mut v = serde_json::to_value(s)?;
+        v["mean_loss"] = serde_json::json!(mean_loss);
+        v["final_loss"] = serde_json::json!(mean(tail));
+        v["fit_steps"] = serde_json::json!(trained.losses.len());
+        v["seconds"] = serde_json::json!(seconds);
+        v["model"] = serde_json::json!(out.display().to_string());
+        println!("{v}");
+        return Ok(());
+    }
+    println!(
+        "logs {}  messages {} ({} undecodable, {} truncated logs)  frames {}",
+        s.logs, s.messages, s.bad_messages, s.truncated_logs, s.frames
+    );
+    println!(
+        "kicks {}  (no kicker {}, other team {}, not in play or slow {}, dribbles {}, unresolved {})",
+        s.kicks,
+        s.kicks_no_kicker,
+        s.kicks_other_team,
+        s.kicks_not_decisions,
+        s.kicks_dribbles,
+        s.kicks_unresolved
+    );
+    println!(
+        "decisions {}  matched to a CACOP {}  (shots {}, {} of them unmatched; empty feasible sets {}; mean feasible set {:.0})",
+        s.decisions,
+        s.matched,
+        s.shots,
+        s.unmatched_shots,
+        s.empty_feasible_sets,
+        s.mean_feasible_set
+    );
+    println!(
+        "outcomes: received {}, lost to opponent {}, out {}, stopped {}, goals {}, own goals {}; defense-area entries {}",
+        s.received,
+        s.lost_to_opponent,
+        s.out,
+        s.stopped,
+        s.goals,
+        s.own_goals,
+        s.defense_area_entries
+    );
+    println!(
+        "transitions {}  (chained {}, mean reward {:.3})",
+        s.transitions, s.chained, s.mean_reward
+    );
+    println!(
+        "fit {} steps: mean loss {:.4}, last 100 {:.4}  ({:.1} s in all)",
+        trained.losses.len(),
+        mean_loss,
+        mean(tail),
+        seconds
+    );
+    println!(
+        "model {}  (hidden {:?}, seed {})",
+        out.display(),
+        config.score.hidden,
+        config.score.seed
+    );
+    Ok(())
+}
+
+fn mean(v: &[f32]) -> f32 {
+    if v.is_empty() {
+        0.0
+    } else {
+        v.iter().sum::<f32>() / v.len() as f32
+    }
 }

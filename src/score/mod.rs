@@ -13,6 +13,7 @@ pub mod eval;
 pub mod heatmap;
 pub mod linear;
 pub mod mlp;
+pub mod offline;
 pub mod replay;
 pub mod reward;
 pub mod selfplay;
