@@ -74,6 +74,19 @@ fn a_recorded_match_gives_matched_decisions_and_transitions() {
     )
     .unwrap();
     assert_eq!(tb.len() + ty.len(), ts.len());
+    // Bootstrapping on the CACOP really played next: the same steps, one next candidate at most.
+    let taken = OfflineParams {
+        bootstrap: offline::Bootstrap::Taken,
+        ..params
+    };
+    let (tt, _) = offline::collect(&[recorded().to_path_buf()], &c, &taken).unwrap();
+    assert_eq!(tt.len(), ts.len());
+    assert!(tt.iter().all(|t| t.next_candidates.len() <= 1));
+    assert!(
+        tt.iter()
+            .zip(&ts)
+            .all(|(a, b)| a.state == b.state && a.reward == b.reward)
+    );
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! `tikitaka train offline LOG…`: the same learner fitted on the decisions found in SSL logs.
 
 use crate::config::Config;
-use crate::score::offline::{self, OfflineParams, Teams};
+use crate::score::offline::{self, Bootstrap, OfflineParams, Teams};
 use crate::score::{mlp, selfplay};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -39,6 +39,11 @@ pub struct OfflineArgs {
     /// Whose kicks are learnt from (the field is turned for the team attacking −x).
     #[arg(long, value_enum, default_value = "both")]
     pub team: Teams,
+    /// The next state's value: `max` over the next decision's feasible set (Q-learning), or
+    /// only the CACOP the team `taken` next (evaluation of the logged play; no max over
+    /// candidates the logs never tried, so no overestimation on little data).
+    #[arg(long, value_enum, default_value = "max")]
+    pub bootstrap: Bootstrap,
     /// Continue from this model file instead of fresh weights (score.hidden architecture).
     #[arg(long)]
     pub init: Option<PathBuf>,
@@ -135,7 +140,10 @@ pub fn offline_cmd(a: OfflineArgs, config: &Config) -> anyhow::Result<()> {
         Some(p) => Some(mlp::load(p, &config.score.hidden)?.export()),
         None => None,
     };
-    let params = OfflineParams::new(&config, a.team);
+    let params = OfflineParams {
+        bootstrap: a.bootstrap,
+        ..OfflineParams::new(&config, a.team)
+    };
     let t0 = std::time::Instant::now();
     let trained = offline::train(&a.logs, &config, &params, a.fit_steps, init.as_ref())?;
     let seconds = t0.elapsed().as_secs_f64();
@@ -152,6 +160,8 @@ pub fn offline_cmd(a: OfflineArgs, config: &Config) -> anyhow::Result<()> {
         v["mean_loss"] = serde_json::json!(mean_loss);
         v["final_loss"] = serde_json::json!(mean(tail));
         v["fit_steps"] = serde_json::json!(trained.losses.len());
+        v["mean_q"] = serde_json::json!(trained.mean_q);
+        v["mean_target"] = serde_json::json!(trained.mean_target);
         v["seconds"] = serde_json::json!(seconds);
         v["model"] = serde_json::json!(out.display().to_string());
         println!("{v}");
@@ -194,10 +204,12 @@ pub fn offline_cmd(a: OfflineArgs, config: &Config) -> anyhow::Result<()> {
         s.transitions, s.chained, s.mean_reward
     );
     println!(
-        "fit {} steps: mean loss {:.4}, last 100 {:.4}  ({:.1} s in all)",
+        "fit {} steps: mean loss {:.4}, last 100 {:.4}; after the fit mean Q {:.3}, mean target {:.3}  ({:.1} s in all)",
         trained.losses.len(),
         mean_loss,
         mean(tail),
+        trained.mean_q,
+        trained.mean_target,
         seconds
     );
     println!(

@@ -81,6 +81,20 @@ pub struct OfflineParams {
     pub max_direction_error: f32,
     /// Longest time a kick is followed without an outcome (s).
     pub horizon: f64,
+    /// What the next state's value is taken over.
+    pub bootstrap: Bootstrap,
+}
+
+/// The next state of a transition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Bootstrap {
+    /// The whole feasible set of the next decision: max_a' Q(s', a') (Q-learning).
+    Max,
+    /// Only the CACOP the team really played next (fitted evaluation of the logged team; no
+    /// max over candidates the logs never tried). An unmatched next decision (a shot) gives
+    /// y = r.
+    Taken,
 }
 
 impl OfflineParams {
@@ -92,6 +106,7 @@ impl OfflineParams {
             touch_height: config.robot.height,
             max_direction_error: 10f32.to_radians(),
             horizon: 8.0,
+            bootstrap: Bootstrap::Max,
         }
     }
 }
@@ -829,7 +844,14 @@ pub fn transitions_of(
             state: d.candidates[m],
             reward: rew,
             next_candidates: next
-                .map(|i| decisions[i].candidates.clone())
+                .map(|i| {
+                    let n = &decisions[i];
+                    match (params.bootstrap, n.matched) {
+                        (Bootstrap::Max, _) => n.candidates.clone(),
+                        (Bootstrap::Taken, Some(m)) => vec![n.candidates[m]],
+                        (Bootstrap::Taken, None) => Vec::new(),
+                    }
+                })
                 .unwrap_or_default(),
             done: next.is_none(),
         });
@@ -872,6 +894,10 @@ pub struct Trained {
     pub dqn: Dqn,
     pub stats: OfflineStats,
     pub losses: Vec<f32>,
+    /// After the fit, over every transition: mean Q(s, a) of the online network, and mean
+    /// target r + γ·max Q(s', ·) with the online network in the max.
+    pub mean_q: f32,
+    pub mean_target: f32,
 }
 
 /// Collects the transitions of `paths` and fits Q on them for `fit_steps` steps (weights from
@@ -901,7 +927,33 @@ pub fn train(
         None => Dqn::new(p),
     };
     let losses = dqn.fit(&buffer, fit_steps);
-    Ok(Trained { dqn, stats, losses })
+    let net = dqn.online();
+    let all: Vec<&Transition> = buffer.iter().collect();
+    let states: Vec<FeatureVec> = all.iter().map(|t| t.state).collect();
+    let q = net.forward(&states);
+    let gamma = dqn.params().gamma;
+    let targets: Vec<f32> = all
+        .iter()
+        .map(|t| {
+            if t.done || t.next_candidates.is_empty() {
+                t.reward
+            } else {
+                let best = net
+                    .forward(&t.next_candidates)
+                    .into_iter()
+                    .fold(f32::NEG_INFINITY, f32::max);
+                t.reward + gamma * best
+            }
+        })
+        .collect();
+    let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len().max(1) as f32;
+    Ok(Trained {
+        mean_q: mean(&q),
+        mean_target: mean(&targets),
+        dqn,
+        stats,
+        losses,
+    })
 }
 
 /// Mean loss per block of `block` steps, as CSV `step,mean_loss` (step = last of the block).
