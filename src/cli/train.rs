@@ -36,11 +36,12 @@ pub struct OfflineArgs {
     /// Loss curve CSV (`step,mean_loss`, one row per 50 steps).
     #[arg(long)]
     pub curve: Option<PathBuf>,
-    /// Whose kicks are learnt from (the field is turned for the team attacking −x).
+    /// Whose kicks are learnt from (each team in its own frame: the field is turned for the team
+    /// defending +x).
     #[arg(long, value_enum, default_value = "both")]
     pub team: Teams,
     /// The next state's value: `max` over the next decision's feasible set (Q-learning), or
-    /// only the CACOP the team `taken` next (evaluation of the logged play; no max over
+    /// `taken`: only the CACOP the team played next (evaluation of the logged play; no max over
     /// candidates the logs never tried, so no overestimation on little data).
     #[arg(long, value_enum, default_value = "max")]
     pub bootstrap: Bootstrap,
