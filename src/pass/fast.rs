@@ -137,7 +137,7 @@ fn rest_lower_bound(r: &super::frame::SweepRobot, p: Vec2, vcap: f32) -> f32 {
 }
 
 /// Steps per block of the block bound.
-const BLOCK: usize = 8;
+const BLOCK: usize = 16;
 
 /// The first accepted step of `robot` in `start..end`.
 #[inline]
