@@ -47,6 +47,20 @@ pub struct Commands {
 }
 
 impl Commands {
+    /// The commands as a kicker takes them: each kick's wanted ball speed divided by the
+    /// kicker's efficiency (`kick.efficiency`, the fraction of the commanded speed the ball
+    /// leaves with). The AI and the models speak ball speeds; the radio and the simulated
+    /// robots get this.
+    pub fn with_kicker_speeds(&self, efficiency: f32) -> Self {
+        let mut out = self.clone();
+        for r in &mut out.robots {
+            if let Some(k) = &mut r.kick {
+                k.speed /= efficiency;
+            }
+        }
+        out
+    }
+
     /// Every robot stopped: HALT, or vision lost.
     pub fn stop_all(ids: impl IntoIterator<Item = u32>) -> Self {
         Self {

@@ -167,7 +167,8 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
                 };
                 stats.tick_us.push(tick_start.elapsed().as_micros() as u32);
                 tracker.set_commands(&commands, now, &frame);
-                radio.send(&commands, now, |id| world.our_robot(id).map(|r| r.orientation)).await;
+                let sent = commands.with_kicker_speeds(config.kick.efficiency);
+                radio.send(&sent, now, |id| world.our_robot(id).map(|r| r.orientation)).await;
                 radio.poll_replies();
                 last_commands = commands;
                 if last_status.elapsed() >= Duration::from_secs(1) {

@@ -182,6 +182,9 @@ pub struct MatchRunner<W: Write> {
     recorder: Option<Recorder<W>>,
     steps_per_tick: u32,
     tick_dt: f64,
+    /// Both teams' kicks are wanted ball speeds; the simulated kickers get them divided by
+    /// this (`kick.efficiency`), as a radio does.
+    kick_efficiency: f32,
 }
 
 impl<W: Write> MatchRunner<W> {
@@ -199,6 +202,7 @@ impl<W: Write> MatchRunner<W> {
         gc.set_can_place_ball(TeamColor::Blue, blue.can_place_ball());
         gc.set_can_place_ball(TeamColor::Yellow, yellow.can_place_ball());
         Self {
+            kick_efficiency: config.kick.efficiency,
             steps_per_tick: config.sim.step_hz / config.sim.tick_hz,
             tick_dt: 1.0 / config.sim.tick_hz as f64,
             world,
@@ -254,7 +258,9 @@ impl<W: Write> MatchRunner<W> {
             let positive = self.gc.on_positive_half(p.color);
             let truth = team_view(&self.world, p.color, positive);
             let view = p.perception.perceive(&packets, &truth, &referee);
-            let commands = p.ai.tick(&view, &referee);
+            let commands =
+                p.ai.tick(&view, &referee)
+                    .with_kicker_speeds(self.kick_efficiency);
             apply_commands(&mut self.world, p.color, positive, &commands);
         }
         let mut events = Vec::new();
