@@ -648,13 +648,18 @@ mod tests {
         pub(super) static EVALS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
     }
 
-    #[test]
-    fn alpha_solver_needs_few_evaluations() {
-        let mut s = 0x2545_f491u32;
-        let mut r = move |lo: f32, hi: f32| {
+    /// A reproducible uniform draw in [lo, hi) (a small LCG: no dependency for a test).
+    fn uniform(seed: u32) -> impl FnMut(f32, f32) -> f32 {
+        let mut s = seed;
+        move |lo, hi| {
             s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
             lo + (hi - lo) * (s >> 8) as f32 / (1u32 << 24) as f32
-        };
+        }
+    }
+
+    #[test]
+    fn alpha_solver_needs_few_evaluations() {
+        let mut r = uniform(0x2545_f491);
         for vel in [0.0, 2.5] {
             EVALS.with(|e| e.set(0));
             let n = 4000;
@@ -674,11 +679,7 @@ mod tests {
     /// cheaper on average.
     #[test]
     fn at_most_equals_time_2d_and_is_cheaper() {
-        let mut s = 0x1234_5678u32;
-        let mut r = move |lo: f32, hi: f32| {
-            s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            lo + (hi - lo) * (s >> 8) as f32 / (1u32 << 24) as f32
-        };
+        let mut r = uniform(0x1234_5678);
         let (mut full, mut decided, mut n) = (0u32, 0u32, 0u32);
         for _ in 0..20_000 {
             let d = Vec2::new(r(-12.0, 12.0), r(-9.0, 9.0));
