@@ -6,6 +6,7 @@
 
 pub mod attack;
 pub mod context;
+pub mod guard;
 pub mod motion;
 pub mod roles;
 pub mod sim_team;
@@ -70,6 +71,15 @@ pub struct Context {
 const STOP_SPEED: f32 = 1.2;
 const STOP_DISTANCE: f32 = 0.5 + 0.2;
 const DEFENSE_CLEARANCE: f32 = 0.09 + 0.12;
+/// In our set pieces the robots that do not kick keep this far from the ball (centre).
+const SET_PIECE_BALL_CLEARANCE: f32 = 0.4;
+/// The kicker of a set piece keeps this far from the ball until another robot touched it.
+const NO_TOUCH_BALL_CLEARANCE: f32 = 0.3;
+/// What the rule guard enforces, centre distances: the ball's 0.5 m with the body outside it
+/// too, our defense area with the whole body outside, theirs untouched.
+const GUARD_BALL_DISTANCE: f32 = 0.5 + 0.09;
+const GUARD_OWN_AREA_MARGIN: f32 = 0.09 + 0.02;
+const GUARD_THEIR_AREA_MARGIN: f32 = 0.09 + 0.03;
 
 /// The pass the team is playing: the kicker's aim and the receiver's target.
 #[derive(Clone, Copy, Debug)]
@@ -102,6 +112,9 @@ pub struct Team {
     pub roles: Vec<(u32, String, Vec2)>,
     /// `TIKITAKA_TRACE_ROBOT=id` prints that robot's role, target and command every tick.
     trace_robot: Option<u32>,
+    /// The referee's designated position (normalized frame) while one is announced: during a
+    /// STOP before a free kick the ball will be placed there (by a team or by hand).
+    designated: Option<Vec2>,
 }
 
 impl Team {
@@ -138,7 +151,15 @@ impl Team {
             trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT")
                 .ok()
                 .and_then(|v| v.parse().ok()),
+            designated: None,
         }
+    }
+
+    /// The referee's designated position (`Game::designated_position`, normalized frame), set
+    /// before each `tick`: in a STOP it says where the ball will be put for the free kick, and
+    /// the robots keep clear of it and of the way there as well.
+    pub fn set_designated(&mut self, p: Option<Vec2>) {
+        self.designated = p;
     }
 
     fn skill_context<'a>(
@@ -236,6 +257,7 @@ impl Team {
             out.push(self.goalie(world, g, ctx, &skill));
         }
         out.extend(self.field_players(world, &field_robots, ctx, &skill));
+        self.guard(world, ctx, goalie_id, &skill, &mut out);
         if let Some(id) = self.trace_robot {
             let robot = world.our_robot(id);
             let role = self.roles.iter().find(|r| r.0 == id);
@@ -308,6 +330,14 @@ impl Team {
         }
         if let Some(ball) = world.ball {
             match ctx.situation {
+                Situation::Stop if self.designated.is_some() => {
+                    let target = self.designated.unwrap_or(ball.pos);
+                    obs.push(Obstacle::Capsule {
+                        a: ball.pos,
+                        b: target,
+                        radius: STOP_DISTANCE - 0.09,
+                    });
+                }
                 Situation::Stop
                 | Situation::KickoffPrepare { ours: false }
                 | Situation::Kickoff { ours: false }
@@ -329,10 +359,114 @@ impl Team {
                         radius: STOP_DISTANCE - 0.09,
                     });
                 }
+                // The kicker of our last set piece may not touch the ball again before
+                // another robot has.
+                Situation::Running if self.no_touch == Some(id) => {
+                    obs.push(Obstacle::Circle {
+                        center: ball.pos,
+                        radius: NO_TOUCH_BALL_CLEARANCE,
+                    });
+                }
+                // Our set piece: only the kicker goes to the ball (a teammate's touch would
+                // make it the kicker, and its next touch a double touch).
+                Situation::KickoffPrepare { ours: true }
+                | Situation::Kickoff { ours: true }
+                | Situation::FreeKick { ours: true }
+                | Situation::Placement { ours: true, .. }
+                    if !self.roles.iter().any(|r| r.0 == id && r.1 == "leader") =>
+                {
+                    obs.push(Obstacle::Circle {
+                        center: ball.pos,
+                        radius: SET_PIECE_BALL_CLEARANCE,
+                    });
+                }
                 _ => {}
             }
         }
         obs
+    }
+
+    /// The rule guard over every command (see `guard`): the ball's circle in STOP and in their
+    /// set pieces (and the way to the designated position), the defense areas always, the ball
+    /// for everyone but the kicker in our set pieces.
+    fn guard(
+        &self,
+        world: &World,
+        ctx: &Context,
+        goalie: Option<u32>,
+        skill: &SkillContext,
+        out: &mut [RobotCommand],
+    ) {
+        let f = &world.field;
+        let leader = self.roles.iter().find(|r| r.1 == "leader").map(|r| r.0);
+        let placing = matches!(ctx.situation, Situation::Placement { ours: true, .. });
+        let ball = world.ball;
+        let ball_zone = |radius: f32| {
+            ball.map(|b| guard::Zone::Circle {
+                center: b.pos,
+                radius,
+                vel: b.vel,
+            })
+        };
+        let keep = GUARD_BALL_DISTANCE;
+        let mut common: Vec<guard::Zone> = Vec::new();
+        let mut non_leader: Vec<guard::Zone> = Vec::new();
+        match ctx.situation {
+            Situation::Stop
+            | Situation::FreeKick { ours: false }
+            | Situation::KickoffPrepare { ours: false }
+            | Situation::Kickoff { ours: false } => {
+                common.extend(ball_zone(keep));
+                if ctx.situation == Situation::Stop
+                    && let (Some(b), Some(t)) = (ball, self.designated)
+                {
+                    common.push(guard::Zone::Capsule {
+                        a: b.pos,
+                        b: t,
+                        radius: keep,
+                    });
+                }
+            }
+            Situation::Placement {
+                ours: false,
+                target,
+            } => {
+                if let Some(b) = ball {
+                    common.push(guard::Zone::Capsule {
+                        a: b.pos,
+                        b: target,
+                        radius: keep,
+                    });
+                }
+            }
+            Situation::KickoffPrepare { ours: true }
+            | Situation::Kickoff { ours: true }
+            | Situation::FreeKick { ours: true }
+            | Situation::Placement { ours: true, .. } => {
+                non_leader.extend(ball_zone(SET_PIECE_BALL_CLEARANCE - 0.1));
+            }
+            _ => {}
+        }
+        let banned = ball
+            .filter(|_| ctx.situation == Situation::Running)
+            .and(self.no_touch)
+            .zip(ball_zone(NO_TOUCH_BALL_CLEARANCE - 0.1));
+        let ours_area = guard::defense_zone(f, true, GUARD_OWN_AREA_MARGIN);
+        let their_area = guard::defense_zone(f, false, GUARD_THEIR_AREA_MARGIN);
+        guard::apply(out, &world.ours, skill.period, skill.limits.vel_max, |id| {
+            let is_leader = Some(id) == leader;
+            let mut z = common.clone();
+            if !is_leader {
+                z.extend(non_leader.iter().copied());
+            }
+            if !(placing && is_leader) {
+                if Some(id) != goalie {
+                    z.push(ours_area);
+                }
+                z.push(their_area);
+            }
+            z
+        });
     }
 
     fn goalie(
@@ -372,7 +506,9 @@ impl Team {
                 if let Some(b) = ball {
                     let goal = world.field.our_goal();
                     let d = (b.pos - goal).normalize() * 0.25;
-                    let target = Vec2::new(goal.x + d.x.max(0.12), d.y.clamp(-0.7, 0.7));
+                    // On the line from the ball to the goal centre (where a direct shot
+                    // goes), even when that line runs along the goal line from a corner.
+                    let target = Vec2::new(goal.x + d.x.max(0.03), d.y.clamp(-0.7, 0.7));
                     cmd = skills::go_to(
                         skill,
                         g,
@@ -421,8 +557,8 @@ impl Team {
                     .pass
                     .filter(|p| p.kicker == leader.id || p.kicked)
                     .map(|p| p.receiver);
-                commands.push(self.lead(world, leader, ctx, skill, &ball));
                 self.roles.push((leader.id, "leader".into(), ball.pos));
+                commands.push(self.lead(world, leader, ctx, skill, &ball));
                 // The planned receiver waits at the pass point.
                 if let Some(rid) = receiver
                     && let Some(r) = rest.iter().find(|r| r.id == rid).copied()

@@ -200,9 +200,15 @@ pub fn move_to(
         .iter()
         .filter(|o| o.contains(pos, limits.clearance * 0.5))
         .min_by_key(|o| !matches!(o, Obstacle::Rect { .. }));
+    // Inside a goal the side and back walls are in the way: out through the mouth first.
+    if let Some(mouth) = goal_mouth_exit(pos, field)
+        && goal_mouth_exit(goal, field).is_none()
+    {
+        return velocity_along(pos, vel, mouth, limits, 0.0);
+    }
     if let Some(o) = inside {
         let out = legal_goal(
-            exit_point(o, pos, limits.clearance, field),
+            exit_point(o, pos, limits.clearance, field, obstacles),
             obstacles,
             field,
             limits.clearance,
@@ -218,10 +224,43 @@ pub fn move_to(
     keep_out_of_areas(pos, v, obstacles, limits)
 }
 
+/// Where a robot standing inside a goal (its centre behind the goal line, between the posts)
+/// drives to get out: straight through the mouth, into the field.
+pub fn goal_mouth_exit(pos: Vec2, field: &Field) -> Option<Vec2> {
+    if pos.x.abs() <= field.half_length + 0.03 || pos.y.abs() >= field.goal_width / 2.0 + 0.05 {
+        return None;
+    }
+    let y_max = (field.goal_width / 2.0 - 0.12).max(0.0);
+    Some(Vec2::new(
+        (field.half_length - 0.3).copysign(pos.x),
+        pos.y.clamp(-y_max, y_max),
+    ))
+}
+
 /// The way out of `o`: the nearest exit that lies in the usable field (a defense area's far
-/// side is behind the goal line, where a robot cannot go).
-fn exit_point(o: &Obstacle, pos: Vec2, margin: f32, field: &Field) -> Vec2 {
+/// side is behind the goal line, where a robot cannot go) and, for discs and capsules (the STOP
+/// circle near a wall or a corner), outside the rectangles (defense areas) among `others`.
+fn exit_point(o: &Obstacle, pos: Vec2, margin: f32, field: &Field, others: &[Obstacle]) -> Vec2 {
     match *o {
+        Obstacle::Circle { center, radius } => {
+            let d = pos - center;
+            let base = if d.norm() > 1e-6 { d.y.atan2(d.x) } else { 0.0 };
+            let r = radius + margin + 1e-3;
+            let usable = |p: &Vec2| {
+                clamp_to_field(*p, field) == *p
+                    && !others
+                        .iter()
+                        .any(|x| matches!(x, Obstacle::Rect { .. }) && x.contains(*p, 0.0))
+            };
+            (0..=12)
+                .flat_map(|i| [i as f32, -(i as f32)])
+                .map(|i| {
+                    let a = base + i * 0.26;
+                    center + Vec2::new(a.cos(), a.sin()) * r
+                })
+                .find(usable)
+                .unwrap_or_else(|| o.push_out(pos, margin))
+        }
         Obstacle::Rect { min, max } => {
             let m = margin + 1e-3;
             [

@@ -43,6 +43,8 @@ impl TeamAi for SimTeam {
         self.game.push_referee(referee);
         self.game.push_ball(world.ball.map(|b| b.pos));
         let ctx = Context::from_game(self.game.game());
+        self.team
+            .set_designated(self.game.game().designated_position);
         self.team.tick(world, &ctx)
     }
 

@@ -263,12 +263,25 @@ pub fn goalie(
         return go_to(ctx, robot, Vec2::new(line_x, 0.0), 0.0, obstacles, limits);
     };
     let hw = f.goal_width / 2.0;
-    // A shot: the ball moves towards our goal line and crosses it near the goal.
-    if ball.vel.x < -0.3 {
-        let t = (line_x - ball.pos.x) / ball.vel.x;
+    // A shot: the ball's path crosses our goal line near the goal (also a shot along the goal
+    // line from a corner, which hardly moves in x): stand on the path, at its point nearest
+    // the keeper (the shortest move that blocks it), inside the defense area.
+    if ball.vel.x < -0.05 && ball.vel.norm() > 0.5 {
+        let t = (-f.half_length - ball.pos.x) / ball.vel.x;
         let y = ball.pos.y + ball.vel.y * t;
-        if t > 0.0 && y.abs() < hw + 0.3 {
-            let target = Vec2::new(line_x, y.clamp(-hw, hw));
+        if t > 0.0 && t < 3.0 && y.abs() < hw + 0.15 {
+            let cross = Vec2::new(-f.half_length, y);
+            let path = cross - ball.pos;
+            let k =
+                ((robot.pos - ball.pos).dot(&path) / path.norm_squared().max(1e-6)).clamp(0.0, 1.0);
+            let mut target = ball.pos + path * k;
+            target.x = target
+                .x
+                .max(-f.half_length + 0.03)
+                .min(-f.half_length + f.defense_depth - 0.12);
+            target.y = target
+                .y
+                .clamp(-f.defense_width / 2.0 + 0.12, f.defense_width / 2.0 - 0.12);
             let mut l = *limits;
             l.vel_max = ctx.config.robot.vel_max;
             let mut cmd = go_to(ctx, robot, target, angle_of(ball.pos - robot.pos), &[], &l);
