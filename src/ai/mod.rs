@@ -348,6 +348,14 @@ impl Team {
                         center: ball.pos,
                         radius: STOP_DISTANCE - 0.09,
                     });
+                    // A ball still rolling (STOP right after a kick): out of its way too.
+                    if ball.vel.norm() > 0.5 {
+                        obs.push(Obstacle::Capsule {
+                            a: ball.pos,
+                            b: ball.pos + ball.vel * 0.8,
+                            radius: STOP_DISTANCE - 0.09,
+                        });
+                    }
                 }
                 Situation::Placement {
                     ours: false,

@@ -224,10 +224,10 @@ pub fn move_to(
     keep_out_of_areas(pos, v, obstacles, limits)
 }
 
-/// Where a robot standing inside a goal (its centre behind the goal line, between the posts)
+/// Where a robot standing in a goal (its body over the goal line, between the posts)
 /// drives to get out: straight through the mouth, into the field.
 pub fn goal_mouth_exit(pos: Vec2, field: &Field) -> Option<Vec2> {
-    if pos.x.abs() <= field.half_length + 0.03 || pos.y.abs() >= field.goal_width / 2.0 + 0.05 {
+    if pos.x.abs() <= field.half_length - 0.05 || pos.y.abs() >= field.goal_width / 2.0 + 0.05 {
         return None;
     }
     let y_max = (field.goal_width / 2.0 - 0.12).max(0.0);

@@ -119,7 +119,8 @@ pub fn kick_ball(
     // Get behind the ball first, keeping clear of it while on the wrong side.
     let behind = ball.pos - dir * (touch + 0.12);
     let mut obs: Vec<Obstacle> = obstacles.to_vec();
-    if along > -touch - 0.05 || lateral > 0.08 {
+    let wrong_side = along > -touch - 0.05 || lateral > 0.08;
+    if wrong_side {
         obs.push(Obstacle::Circle {
             center: ball.pos,
             radius: 0.1,
@@ -131,7 +132,17 @@ pub fn kick_ball(
     } else {
         behind
     };
-    let vel = move_to(robot.pos, robot.vel, goal, &obs, ctx.field, limits);
+    let mut vel = move_to(robot.pos, robot.vel, goal, &obs, ctx.field, limits);
+    if wrong_side {
+        // Never brush the ball on the way round (in a set piece that touch would be the kick,
+        // and the real kick then a double touch): brake before its body distance.
+        let zone = super::guard::Zone::Circle {
+            center: ball.pos,
+            radius: 0.09 + BALL_RADIUS + 0.025,
+            vel: ball.vel,
+        };
+        vel = super::guard::limit(robot, vel, &[zone], ctx.period, limits.vel_max);
+    }
     RobotCommand {
         id: robot.id,
         vel,
