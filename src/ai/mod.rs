@@ -352,7 +352,7 @@ impl Team {
                     if ball.vel.norm() > 0.5 {
                         obs.push(Obstacle::Capsule {
                             a: ball.pos,
-                            b: ball.pos + ball.vel * 0.8,
+                            b: ball.pos + ball.vel * 1.5,
                             radius: STOP_DISTANCE - 0.09,
                         });
                     }
@@ -425,13 +425,15 @@ impl Team {
             | Situation::KickoffPrepare { ours: false }
             | Situation::Kickoff { ours: false } => {
                 common.extend(ball_zone(keep));
+                // Where the ball will be put (the planner keeps clear of the whole way there;
+                // the guard only of the spot, so that a robot may still cross that way).
                 if ctx.situation == Situation::Stop
-                    && let (Some(b), Some(t)) = (ball, self.designated)
+                    && let Some(t) = self.designated
                 {
-                    common.push(guard::Zone::Capsule {
-                        a: b.pos,
-                        b: t,
+                    common.push(guard::Zone::Circle {
+                        center: t,
                         radius: keep,
+                        vel: Vec2::zeros(),
                     });
                 }
             }

@@ -242,23 +242,26 @@ pub fn goal_mouth_exit(pos: Vec2, field: &Field) -> Option<Vec2> {
 /// circle near a wall or a corner), outside the rectangles (defense areas) among `others`.
 fn exit_point(o: &Obstacle, pos: Vec2, margin: f32, field: &Field, others: &[Obstacle]) -> Vec2 {
     match *o {
-        Obstacle::Circle { center, radius } => {
-            let d = pos - center;
-            let base = if d.norm() > 1e-6 { d.y.atan2(d.x) } else { 0.0 };
-            let r = radius + margin + 1e-3;
-            let usable = |p: &Vec2| {
-                clamp_to_field(*p, field) == *p
+        Obstacle::Circle { .. } | Obstacle::Capsule { .. } => {
+            // The nearest point outside it that a robot may use: rings of candidates around
+            // the robot (near a wall or a corner the straight way out leaves the field; a
+            // capsule's far side may be the only way out).
+            let usable = |p: Vec2| {
+                !o.contains(p, margin)
+                    && clamp_to_field(p, field) == p
                     && !others
                         .iter()
-                        .any(|x| matches!(x, Obstacle::Rect { .. }) && x.contains(*p, 0.0))
+                        .any(|x| matches!(x, Obstacle::Rect { .. }) && x.contains(p, 0.0))
             };
-            (0..=12)
-                .flat_map(|i| [i as f32, -(i as f32)])
-                .map(|i| {
-                    let a = base + i * 0.26;
-                    center + Vec2::new(a.cos(), a.sin()) * r
+            (1..=30)
+                .flat_map(|k| {
+                    let r = 0.1 * k as f32;
+                    (0..24).map(move |i| {
+                        let a = i as f32 * std::f32::consts::TAU / 24.0;
+                        pos + Vec2::new(a.cos(), a.sin()) * r
+                    })
                 })
-                .find(usable)
+                .find(|p| usable(*p))
                 .unwrap_or_else(|| o.push_out(pos, margin))
         }
         Obstacle::Rect { min, max } => {
@@ -274,7 +277,6 @@ fn exit_point(o: &Obstacle, pos: Vec2, margin: f32, field: &Field, others: &[Obs
             .min_by(|a, b| (a - pos).norm().total_cmp(&(b - pos).norm()))
             .unwrap_or_else(|| o.push_out(pos, margin))
         }
-        _ => o.push_out(pos, margin),
     }
 }
 
