@@ -73,6 +73,8 @@ const STOP_DISTANCE: f32 = 0.5 + 0.2;
 const DEFENSE_CLEARANCE: f32 = 0.09 + 0.12;
 /// In our set pieces the robots that do not kick keep this far from the ball (centre).
 const SET_PIECE_BALL_CLEARANCE: f32 = 0.4;
+/// Our free kicks with the ball this close to our defense area are the keeper's.
+const KEEPER_KICK_REACH: f32 = 0.45;
 /// The kicker of a set piece keeps this far from the ball until another robot touched it.
 const NO_TOUCH_BALL_CLEARANCE: f32 = 0.3;
 /// What the rule guard enforces, centre distances: the ball's 0.5 m with the body outside it
@@ -253,10 +255,24 @@ impl Team {
             let obs = self.obstacles(world, r.id, ctx, false);
             out.push(skills::go_to(&skill, r, spot, 0.0, &obs, &skill.limits));
         }
+        // Our free kick next to our own defense area: a field robot could not get behind the
+        // ball without entering the area, so the keeper takes it.
+        let keeper_kicks = matches!(ctx.situation, Situation::FreeKick { ours: true })
+            && goalie_id.is_some()
+            && self.no_touch.is_none_or(|id| Some(id) != goalie_id)
+            && world
+                .ball
+                .is_some_and(|b| field.in_our_defense_area(b.pos, KEEPER_KICK_REACH));
         if let Some(g) = goalie_id.and_then(|id| world.our_robot(id)) {
-            out.push(self.goalie(world, g, ctx, &skill));
+            if keeper_kicks && let Some(ball) = world.ball {
+                self.roles.push((g.id, "leader".into(), ball.pos));
+                let cmd = self.lead(world, g, ctx, &skill, &ball, true);
+                out.push(cmd);
+            } else {
+                out.push(self.goalie(world, g, ctx, &skill));
+            }
         }
-        out.extend(self.field_players(world, &field_robots, ctx, &skill));
+        out.extend(self.field_players(world, &field_robots, ctx, &skill, keeper_kicks));
         self.guard(world, ctx, goalie_id, &skill, &mut out);
         if let Some(id) = self.trace_robot {
             let robot = world.our_robot(id);
@@ -539,6 +555,7 @@ impl Team {
         robots: &[&Robot],
         ctx: &Context,
         skill: &SkillContext,
+        keeper_kicks: bool,
     ) -> Vec<RobotCommand> {
         if robots.is_empty() {
             return Vec::new();
@@ -554,7 +571,7 @@ impl Team {
             | Situation::FreeKick { ours: true }
             | Situation::PenaltyPrepare { ours: true }
             | Situation::Penalty { ours: true }
-            | Situation::Placement { ours: true, .. } => ball.is_some(),
+            | Situation::Placement { ours: true, .. } => ball.is_some() && !keeper_kicks,
             _ => false,
         };
         let mut commands = Vec::with_capacity(robots.len());
@@ -568,7 +585,7 @@ impl Team {
                     .filter(|p| p.kicker == leader.id || p.kicked)
                     .map(|p| p.receiver);
                 self.roles.push((leader.id, "leader".into(), ball.pos));
-                commands.push(self.lead(world, leader, ctx, skill, &ball));
+                commands.push(self.lead(world, leader, ctx, skill, &ball, false));
                 // The planned receiver waits at the pass point.
                 if let Some(rid) = receiver
                     && let Some(r) = rest.iter().find(|r| r.id == rid).copied()
@@ -693,8 +710,9 @@ impl Team {
         ctx: &Context,
         skill: &SkillContext,
         ball: &Ball,
+        is_goalie: bool,
     ) -> RobotCommand {
-        let obs = self.obstacles(world, leader.id, ctx, false);
+        let obs = self.obstacles(world, leader.id, ctx, is_goalie);
         let obs_no_ball: Vec<Obstacle> = obs
             .iter()
             .filter(|o| !matches!(o, Obstacle::Circle { center, .. } if (*center - ball.pos).norm() < 1e-3))
