@@ -200,9 +200,15 @@ pub fn move_to(
         .iter()
         .filter(|o| o.contains(pos, limits.clearance * 0.5))
         .min_by_key(|o| !matches!(o, Obstacle::Rect { .. }));
+    // Inside a goal the side and back walls are in the way: out through the mouth first.
+    if let Some(mouth) = goal_mouth_exit(pos, field)
+        && goal_mouth_exit(goal, field).is_none()
+    {
+        return velocity_along(pos, vel, mouth, limits, 0.0);
+    }
     if let Some(o) = inside {
         let out = legal_goal(
-            exit_point(o, pos, limits.clearance, field),
+            exit_point(o, pos, limits.clearance, field, obstacles),
             obstacles,
             field,
             limits.clearance,
@@ -218,10 +224,46 @@ pub fn move_to(
     keep_out_of_areas(pos, v, obstacles, limits)
 }
 
+/// Where a robot standing in a goal (its body over the goal line, between the posts)
+/// drives to get out: straight through the mouth, into the field.
+pub fn goal_mouth_exit(pos: Vec2, field: &Field) -> Option<Vec2> {
+    if pos.x.abs() <= field.half_length - 0.05 || pos.y.abs() >= field.goal_width / 2.0 + 0.05 {
+        return None;
+    }
+    let y_max = (field.goal_width / 2.0 - 0.12).max(0.0);
+    Some(Vec2::new(
+        (field.half_length - 0.3).copysign(pos.x),
+        pos.y.clamp(-y_max, y_max),
+    ))
+}
+
 /// The way out of `o`: the nearest exit that lies in the usable field (a defense area's far
-/// side is behind the goal line, where a robot cannot go).
-fn exit_point(o: &Obstacle, pos: Vec2, margin: f32, field: &Field) -> Vec2 {
+/// side is behind the goal line, where a robot cannot go) and, for discs and capsules (the STOP
+/// circle near a wall or a corner), outside the rectangles (defense areas) among `others`.
+fn exit_point(o: &Obstacle, pos: Vec2, margin: f32, field: &Field, others: &[Obstacle]) -> Vec2 {
     match *o {
+        Obstacle::Circle { .. } | Obstacle::Capsule { .. } => {
+            // The nearest point outside it that a robot may use: rings of candidates around
+            // the robot (near a wall or a corner the straight way out leaves the field; a
+            // capsule's far side may be the only way out).
+            let usable = |p: Vec2| {
+                !o.contains(p, margin)
+                    && clamp_to_field(p, field) == p
+                    && !others
+                        .iter()
+                        .any(|x| matches!(x, Obstacle::Rect { .. }) && x.contains(p, 0.0))
+            };
+            (1..=30)
+                .flat_map(|k| {
+                    let r = 0.1 * k as f32;
+                    (0..24).map(move |i| {
+                        let a = i as f32 * std::f32::consts::TAU / 24.0;
+                        pos + Vec2::new(a.cos(), a.sin()) * r
+                    })
+                })
+                .find(|p| usable(*p))
+                .unwrap_or_else(|| o.push_out(pos, margin))
+        }
         Obstacle::Rect { min, max } => {
             let m = margin + 1e-3;
             [
@@ -235,7 +277,6 @@ fn exit_point(o: &Obstacle, pos: Vec2, margin: f32, field: &Field) -> Vec2 {
             .min_by(|a, b| (a - pos).norm().total_cmp(&(b - pos).norm()))
             .unwrap_or_else(|| o.push_out(pos, margin))
         }
-        _ => o.push_out(pos, margin),
     }
 }
 
