@@ -206,7 +206,7 @@ impl Default for RobotConfig {
     fn default() -> Self {
         Self {
             vel_max: 3.0,
-            acc_max: 4.5,
+            acc_max: 4.0,
             vel_max_w: 15.0,
             acc_max_w: 15.0,
             radius: 0.09,

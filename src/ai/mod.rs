@@ -485,6 +485,12 @@ impl Team {
             if !is_leader {
                 z.extend(non_leader.iter().copied());
             }
+            // The set-piece kicker under the double-touch ban keeps off the ball.
+            if let Some((kicker, zone)) = banned
+                && kicker == id
+            {
+                z.push(zone);
+            }
             if !(placing && is_leader) {
                 if Some(id) != goalie {
                     z.push(ours_area);

@@ -962,9 +962,11 @@ mod tests {
         tr.set_commands(&cmd, t_last, &frame_ours);
         let w = tr.world_at(t_last + 0.1, &frame_ours);
         let r = w.our_robot(1).unwrap();
-        // 4.5 m/s² for 0.1 s: 0.45 m/s, 2.25 cm.
-        assert!((r.vel.x - 0.45).abs() < 0.01, "{:?}", r.vel);
-        assert!((r.pos.x - 0.0225).abs() < 0.002, "{:?}", r.pos);
+        // robot.acc_max (4 m/s²) for 0.1 s: 0.4 m/s, 2 cm.
+        let a = Config::default().robot.acc_max;
+        assert_eq!(a, 4.0);
+        assert!((r.vel.x - a * 0.1).abs() < 0.01, "{:?}", r.vel);
+        assert!((r.pos.x - 0.5 * a * 0.01).abs() < 0.002, "{:?}", r.pos);
         // Their robot with the same id is not affected.
         assert!(w.their_robot(1).unwrap().vel.norm() < 0.01);
     }
