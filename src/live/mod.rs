@@ -163,6 +163,8 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
                     } else {
                         Context::free_play(&config)
                     };
+                    // Where the referee will put the ball: kept clear in STOP, as in the sim.
+                    team.set_designated(game.game().designated_position);
                     team.tick(&world, &ctx)
                 };
                 stats.tick_us.push(tick_start.elapsed().as_micros() as u32);
