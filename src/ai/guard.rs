@@ -11,8 +11,10 @@ use crate::command::RobotCommand;
 use crate::geometry::{Field, Vec2};
 use crate::world::Robot;
 
-/// Braking rate the guard assumes (m/s²); the simulator's robots brake at 4.
-pub const BRAKE: f32 = 3.0;
+/// Braking rate the guard assumes (m/s²); the simulator's robots brake at 4. Well below that:
+/// the tracked velocity lags the robot's, and at 3 robots still slid into our defense area
+/// round its corners (3 of the 4 fouls over 20 seeds).
+pub const BRAKE: f32 = 2.5;
 
 /// A forbidden zone (for the robot's centre).
 #[derive(Clone, Copy, Debug, PartialEq)]
