@@ -225,16 +225,20 @@ pub struct Cacop {
 }
 
 impl Frame {
+    /// Our first interceptor, when every opponent needs at least the margin more steps.
+    pub fn ours_first(&self, o: &Outcome) -> Option<Hit> {
+        let ours = o.ours?;
+        let beaten = o
+            .theirs
+            .is_some_and(|t| (t.k as u64) < ours.k as u64 + self.margin_steps as u64);
+        (!beaten).then_some(ours)
+    }
+
     /// The CACOP of `action` when its outcome is feasible: our first interceptor, ahead of every
     /// opponent by the margin, inside the field and outside both defense areas (ours allowed to
     /// the goalkeeper when `[pass] goalie_receives_in_defense_area`).
     pub fn judge(&self, index: usize, action: &Action, o: &Outcome) -> Option<Cacop> {
-        let ours = o.ours?;
-        if let Some(t) = o.theirs {
-            if (t.k as u64) < ours.k as u64 + self.margin_steps as u64 {
-                return None;
-            }
-        }
+        let ours = self.ours_first(o)?;
         let p = ours.point;
         let m = self.edge_margin + self.edge_margin_per_m * (p - self.origin).norm();
         if !self.field.contains(p, -m) || self.field.in_their_defense_area(p, m) {

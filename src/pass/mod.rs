@@ -212,8 +212,15 @@ impl Sweeper {
 /// kick is exact is lost to the first slightly crooked kick.
 pub fn judge_all(frame: &Frame, actions: &[Action], outcomes: &[Outcome]) -> Vec<Cacop> {
     use rayon::prelude::*;
-    let dirs = actions.iter().map(|a| a.dir_index + 1).max().unwrap_or(0) as usize;
-    let speeds = actions.iter().map(|a| a.speed_index + 1).max().unwrap_or(0) as usize;
+    let (dirs, speeds) = if frame.robust_directions {
+        let size = |f: fn(&Action) -> u32| actions.iter().map(|a| f(a) + 1).max().unwrap_or(0);
+        (
+            size(|a| a.dir_index) as usize,
+            size(|a| a.speed_index) as usize,
+        )
+    } else {
+        (0, 0)
+    };
     // The same mode and speed, direction d (grid order: mode blocks × directions × speeds).
     let neighbour = |i: usize, d: usize| -> Option<usize> {
         let a = &actions[i];
@@ -224,12 +231,9 @@ pub fn judge_all(frame: &Frame, actions: &[Action], outcomes: &[Outcome]) -> Vec
             .then_some(j)
     };
     let holds = |j: usize, receiver: u32| {
-        outcomes[j].ours.is_some_and(|h| {
-            h.id == receiver
-                && outcomes[j]
-                    .theirs
-                    .is_none_or(|t| t.k as u64 >= h.k as u64 + frame.margin_steps as u64)
-        })
+        frame
+            .ours_first(&outcomes[j])
+            .is_some_and(|h| h.id == receiver)
     };
     actions
         .par_iter()
