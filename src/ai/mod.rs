@@ -820,6 +820,7 @@ impl Team {
             ball,
             dir,
             Some(kick),
+            !set_piece,
             &obs_no_ball,
             &skill.limits,
         );

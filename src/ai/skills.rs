@@ -69,15 +69,33 @@ pub fn wrap(a: f32) -> f32 {
     a - tau * (a / tau).round()
 }
 
+/// Fastest turn (rad/s) while pivoting with the ball on the dribbler: the dribbler loses the
+/// ball above about 8 rad/s (grSim and our simulator alike).
+const PIVOT_TURN: f32 = 5.0;
+/// Heading error (rad) at which a pivoting robot kicks: it is still turning then, so tighter
+/// than a kick from behind the ball.
+const PIVOT_KICK_ERROR: f32 = 0.035;
+
+/// Whether the ball sits at `robot`'s kicker (on the dribbler), moving with the robot.
+pub fn ball_at_kicker(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
+    let heading = Vec2::new(robot.orientation.cos(), robot.orientation.sin());
+    let front = robot.pos + heading * ctx.touch_distance();
+    (ball.pos - front).norm() < 0.03 && (ball.vel - robot.vel).norm() < 1.0
+}
+
 /// Approaches the ball from behind along `dir`, aligns, and kicks once with `kick` when the
 /// ball is at the kicker. With `kick = None` it pushes the ball with the dribbler on instead
-/// (ball placement, dribbling).
+/// (ball placement, dribbling). With `may_dribble`, a ball already on the dribbler is kept
+/// there while the robot pivots round it to face `dir` (much faster than driving round the
+/// ball); set pieces forbid it, since the kicker may touch the ball only once.
+#[allow(clippy::too_many_arguments)]
 pub fn kick_ball(
     ctx: &SkillContext,
     robot: &Robot,
     ball: &Ball,
     dir: Vec2,
     kick: Option<Kick>,
+    may_dribble: bool,
     obstacles: &[Obstacle],
     limits: &MoveLimits,
 ) -> RobotCommand {
@@ -92,6 +110,13 @@ pub fn kick_ball(
     let lateral = (rel - dir * along).norm();
     let heading_err = wrap(face - robot.orientation).abs();
     let touch = ctx.touch_distance();
+    if may_dribble && kick.is_some() && ball_at_kicker(ctx, robot, ball) {
+        let mut cmd = pivot_with_ball(ctx, robot, ball, face, obstacles, limits);
+        if heading_err < PIVOT_KICK_ERROR {
+            cmd.kick = kick;
+        }
+        return cmd;
+    }
     let aligned = along < -touch + 0.03 && lateral < 0.025 && heading_err < 0.12;
     let angular = turn_to(
         robot.orientation,
@@ -149,6 +174,40 @@ pub fn kick_ball(
         angular,
         kick: None,
         dribbler: 0.0,
+    }
+}
+
+/// Turns towards `face` with the ball on the dribbler, the robot's centre circling the ball so
+/// the ball stays where it is.
+fn pivot_with_ball(
+    ctx: &SkillContext,
+    robot: &Robot,
+    ball: &Ball,
+    face: f32,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+) -> RobotCommand {
+    let w = turn_to(
+        robot.orientation,
+        robot.angular_vel,
+        face,
+        PIVOT_TURN,
+        ctx.config.robot.acc_max_w,
+        ctx.period,
+    );
+    // The centre moves as `−w × (ball − centre)`, plus a pull that keeps the ball at the
+    // kicker's distance.
+    let offset = ball.pos - robot.pos;
+    let heading = Vec2::new(robot.orientation.cos(), robot.orientation.sin());
+    let want = ball.pos - heading * ctx.touch_distance();
+    let vel = Vec2::new(offset.y, -offset.x) * w + (want - robot.pos) * 4.0;
+    let vel = super::motion::cap(vel, limits.vel_max.min(1.0));
+    RobotCommand {
+        id: robot.id,
+        vel: super::motion::keep_out_of_areas(robot.pos, vel, obstacles, limits),
+        angular: w,
+        kick: None,
+        dribbler: 1.0,
     }
 }
 
@@ -309,7 +368,7 @@ pub fn goalie(
             mode: KickMode::Chip,
             speed: ctx.config.kick.chip_max_speed.min(4.0),
         };
-        return kick_ball(ctx, robot, ball, dir, Some(kick), &[], limits);
+        return kick_ball(ctx, robot, ball, dir, Some(kick), true, &[], limits);
     }
     // Otherwise: on the bisector-ish line from the goal centre to the ball.
     let to_ball = ball.pos - goal;

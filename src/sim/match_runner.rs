@@ -176,6 +176,8 @@ pub struct MatchReport {
 pub struct MatchRunner<W: Write> {
     pub world: SimWorld,
     pub gc: GameController,
+    /// The simulator's kick and touch events of the last tick (for tools that follow a match).
+    pub tick_events: Vec<WorldEvent>,
     players: [Player; 2],
     stats: Stats,
     vision: Option<VisionSim>,
@@ -207,6 +209,7 @@ impl<W: Write> MatchRunner<W> {
             tick_dt: 1.0 / config.sim.tick_hz as f64,
             world,
             gc,
+            tick_events: Vec::new(),
             players: [
                 Player::new(TeamColor::Blue, blue),
                 Player::new(TeamColor::Yellow, yellow),
@@ -286,6 +289,7 @@ impl<W: Write> MatchRunner<W> {
                 }
             }
         }
+        self.tick_events = events;
         if self.gc.ball_in_play() {
             if let Some((team, _)) = self.stats.last_touch {
                 self.stats.teams[team_index(team)].possession_seconds += self.tick_dt;
