@@ -200,6 +200,8 @@ pub struct RobotConfig {
     pub radius: f32,
     pub height: f32,
     pub kicker_offset: f32,
+    /// Fastest turn (rad/s) while pivoting round a ball held on the dribbler.
+    pub pivot_turn: f32,
 }
 
 impl Default for RobotConfig {
@@ -212,6 +214,7 @@ impl Default for RobotConfig {
             radius: 0.09,
             height: 0.15,
             kicker_offset: 0.073,
+            pivot_turn: 5.0,
         }
     }
 }
@@ -893,6 +896,7 @@ impl Config {
             ("robot.radius", r.radius),
             ("robot.height", r.height),
             ("robot.kicker_offset", r.kicker_offset),
+            ("robot.pivot_turn", r.pivot_turn),
             ("opponent.vel_max", self.opponent.vel_max),
             ("opponent.acc_max", self.opponent.acc_max),
             ("kick.flat_max_speed", self.kick.flat_max_speed),

@@ -249,3 +249,47 @@ fn a_penalty_is_scored_against_an_idle_keeper() {
     });
     assert!(scored.is_some(), "no goal; ball at {:?}", s.world.ball.pos);
 }
+
+#[test]
+fn a_robot_with_the_ball_on_its_back_turns_with_it_and_scores_quickly() {
+    // Blue 1 faces its own goal with the ball at its kicker (as after receiving a pass from
+    // the front); the open goal is behind it. It must turn with the ball on the dribbler, not
+    // drive round it: the kick comes within a second and the ball never leaves the kicker.
+    let config = Config::builtin().unwrap();
+    let robot = Vec2::new(2.5, 0.3);
+    let ball = robot - Vec2::new(config.robot.kicker_offset + 0.0215, 0.0);
+    let mut s = Scenario::new(
+        &[(9, Vec2::new(-5.8, 0.0)), (1, robot)],
+        &[(0, Vec2::new(-4.0, 3.0))],
+        ball,
+        Vec2::zeros(),
+    );
+    s.world
+        .teleport_robot(TeamColor::Blue, 1, robot, std::f32::consts::PI);
+    let running = ctx(Situation::Running);
+    let kicked = s.run_until(&running, 3.0, |s| {
+        s.events.iter().any(|(_, e)| {
+            matches!(
+                e,
+                WorldEvent::Kick {
+                    team: TeamColor::Blue,
+                    id: 1,
+                    ..
+                }
+            )
+        })
+    });
+    let t = kicked.expect("no kick within 3 s");
+    assert!(t < 1.0, "the kick took {t:.2} s");
+    let moved = (s.robot(TeamColor::Blue, 1).pos - robot).norm();
+    assert!(
+        moved < 0.3,
+        "the robot drove {moved:.2} m instead of pivoting"
+    );
+    let half = config.field.length / 2.0;
+    let scored = s.run_until(&running, 3.0, |s| {
+        let b = s.world.ball.pos;
+        b.x > half && b.y.abs() < config.field.goal_width / 2.0
+    });
+    assert!(scored.is_some(), "no goal; ball at {:?}", s.world.ball.pos);
+}

@@ -69,9 +69,6 @@ pub fn wrap(a: f32) -> f32 {
     a - tau * (a / tau).round()
 }
 
-/// Fastest turn (rad/s) while pivoting with the ball on the dribbler: the dribbler loses the
-/// ball above about 8 rad/s (grSim and our simulator alike).
-const PIVOT_TURN: f32 = 5.0;
 /// Heading error (rad) at which a pivoting robot kicks: it is still turning then, so tighter
 /// than a kick from behind the ball.
 const PIVOT_KICK_ERROR: f32 = 0.035;
@@ -191,7 +188,7 @@ fn pivot_with_ball(
         robot.orientation,
         robot.angular_vel,
         face,
-        PIVOT_TURN,
+        ctx.config.robot.pivot_turn,
         ctx.config.robot.acc_max_w,
         ctx.period,
     );
