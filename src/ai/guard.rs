@@ -15,6 +15,9 @@ use crate::world::Robot;
 /// the tracked velocity lags the robot's, and at 3 robots still slid into our defense area
 /// round its corners (3 of the 4 fouls over 20 seeds).
 pub const BRAKE: f32 = 2.5;
+/// A robot faster towards a defense area than the braking curve allows by more than this (m/s;
+/// it lags its commands, robots push) gets every bit of its acceleration for braking.
+const OVER_CURVE: f32 = 0.0;
 
 /// A forbidden zone (for the robot's centre).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -112,6 +115,15 @@ pub fn limit(robot: &Robot, v: Vec2, zones: &[Zone], period: f32, vel_max: f32) 
         // Speeds into the zone (positive = approaching), commanded and actual.
         let v_in = -(v - zv).dot(&n);
         let now_in = (-(robot.vel - zv).dot(&n)).max(0.0);
+        let over = now_in - (2.0 * BRAKE * d.max(0.0)).sqrt();
+        if matches!(z, Zone::Rect { .. }) && d > 0.0 && over > OVER_CURVE {
+            // Pushed, or sliding in faster than the braking curve (the robot still turning
+            // its velocity shares the acceleration): no approach at all, and the sideways
+            // speed kept as it is, so the whole acceleration brakes.
+            v = robot.vel - n * robot.vel.dot(&n);
+            changed = true;
+            continue;
+        }
         let room = d - now_in * period;
         let allowed = if d <= 0.0 {
             0.0
@@ -158,8 +170,13 @@ mod tests {
 
     /// Integrates the guarded command like the simulator (acceleration limited at 4 m/s²).
     fn drive(start: Vec2, target_vel: Vec2, zones: &[Zone], steps: usize) -> f32 {
+        drive_from(start, Vec2::zeros(), target_vel, zones, steps)
+    }
+
+    fn drive_from(start: Vec2, vel: Vec2, target_vel: Vec2, zones: &[Zone], steps: usize) -> f32 {
         let period = 1.0 / 60.0;
         let mut r = Robot::at_rest(1, start, 0.0);
+        r.vel = vel;
         let mut closest = f32::INFINITY;
         for _ in 0..steps {
             let cmd = limit(&r, target_vel, zones, period, 3.0);
@@ -197,5 +214,24 @@ mod tests {
         assert!(closest > -0.01, "entered the area by {closest}");
         let (d, n) = zones[0].distance(Vec2::new(-5.0, 0.0));
         assert!(d < 0.0 && n.x > 0.0, "{d} {n:?}");
+    }
+
+    #[test]
+    fn a_robot_over_its_braking_curve_brakes_with_all_it_has() {
+        // Sliding at 2.6 m/s towards our area 1.05 m away (the 2.5 m/s² curve allows 2.3)
+        // while the plan turns it sideways: shared between braking and turning, the
+        // acceleration would not stop it in time.
+        let field = Field::default();
+        let zones = [defense_zone(&field, true, 0.1)];
+        let edge = -field.half_length + field.defense_depth + 0.1;
+        let start = Vec2::new(edge + 1.05, 0.0);
+        let closest = drive_from(
+            start,
+            Vec2::new(-2.6, 0.0),
+            Vec2::new(-1.0, 3.0),
+            &zones,
+            120,
+        );
+        assert!(closest > -0.01, "entered the area by {closest}");
     }
 }

@@ -6,7 +6,7 @@
 
 pub mod attack;
 pub mod context;
-pub mod guard;
+mod guard;
 pub mod motion;
 pub mod roles;
 pub mod sim_team;
