@@ -540,7 +540,13 @@ impl Team {
                     let d = (b.pos - goal).normalize() * 0.25;
                     // On the line from the ball to the goal centre (where a direct shot
                     // goes), even when that line runs along the goal line from a corner.
-                    let target = Vec2::new(goal.x + d.x.max(0.03), d.y.clamp(-0.7, 0.7));
+                    let mut target = Vec2::new(goal.x + d.x.max(0.03), d.y.clamp(-0.7, 0.7));
+                    if matches!(
+                        ctx.situation,
+                        Situation::Stop | Situation::FreeKick { ours: false }
+                    ) {
+                        target = keeper_clear_of_ball(&world.field, target, b.pos);
+                    }
                     cmd = skills::go_to(
                         skill,
                         g,
@@ -1047,6 +1053,26 @@ impl Team {
         slots.truncate(n);
         slots
     }
+}
+
+/// The keeper's spot when it must keep the STOP distance: `target` if that is far enough from
+/// the ball, else the nearest point of the circle round the ball that lies in the field (a ball
+/// that rolled into the goal or along the goal line would otherwise pin the keeper beside it).
+fn keeper_clear_of_ball(f: &Field, target: Vec2, ball: Vec2) -> Vec2 {
+    let keep = STOP_DISTANCE + 0.1;
+    if (target - ball).norm() >= keep {
+        return target;
+    }
+    let d = target - ball;
+    let base = if d.norm() > 1e-3 { d.y.atan2(d.x) } else { 0.0 };
+    (0..=18)
+        .flat_map(|i| [i as f32, -(i as f32)])
+        .map(|i| {
+            let a = base + i * 0.17;
+            ball + Vec2::new(a.cos(), a.sin()) * keep
+        })
+        .find(|p| f.contains(*p, -0.12))
+        .unwrap_or(ball + Vec2::new(keep, 0.0))
 }
 
 /// Moves a position target so it obeys the situation's placement rules.
