@@ -274,6 +274,39 @@ fn defense_area_entry_is_a_foul_with_a_free_kick_for_the_other_team() {
 }
 
 #[test]
+fn a_robot_pushed_into_a_defense_area_is_not_at_fault_its_pusher_is() {
+    let mut s = Script::new();
+    s.kickoff();
+    // Blue 2 stands still outside blue's defense area (−x); yellow 3 drives into it from the
+    // field side and pushes it in.
+    s.world
+        .teleport_robot(TeamColor::Blue, 2, Vec2::new(-3.9, 0.5), 0.0);
+    s.world
+        .teleport_robot(TeamColor::Yellow, 3, Vec2::new(-3.3, 0.5), 0.0);
+    s.world.set_input(
+        TeamColor::Yellow,
+        3,
+        RobotInput {
+            vel: Vec2::new(-1.5, 0.0),
+            ..Default::default()
+        },
+    );
+    s.until(Command::DirectFreeBlue);
+    let ev = s.new_events();
+    assert_eq!(
+        ev[0],
+        RefEventKind::Foul {
+            team: TeamColor::Yellow,
+            robot: 3,
+            kind: FoulKind::Pushing
+        },
+        "events {ev:?}"
+    );
+    assert_eq!(s.gc.fouls(TeamColor::Blue), 0);
+    assert_eq!(s.gc.fouls(TeamColor::Yellow), 1);
+}
+
+#[test]
 fn stop_speed_and_distance_fouls_are_counted_once_per_robot() {
     let mut s = Script::new();
     s.kickoff();

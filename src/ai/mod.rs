@@ -16,6 +16,7 @@ pub mod sweep_planner;
 use crate::command::{Commands, Kick, RobotCommand};
 use crate::config::{Config, KickMode};
 use crate::geometry::{Field, Vec2};
+use crate::physics::StraightBall;
 use crate::world::{Ball, Robot, World};
 use attack::{Decision, PassPlanner};
 use motion::{MoveLimits, Obstacle};
@@ -640,7 +641,14 @@ impl Team {
                 .find(|s| s.name == name)
                 .map_or(r.pos, |s| s.target);
             let obs = self.obstacles(world, r.id, ctx, false);
-            let target = clamp_to_situation(target, &f, ctx, ball_pos);
+            let mut target = clamp_to_situation(target, &f, ctx, ball_pos);
+            if matches!(
+                ctx.situation,
+                Situation::Stop | Situation::FreeKick { ours: false }
+            ) && let Some(b) = ball
+            {
+                target = dodge_rolling_ball(target, r.pos, &b, skill);
+            }
             self.roles.push((r.id, name.clone(), target));
             commands.push(skills::go_to(
                 skill,
@@ -688,7 +696,8 @@ impl Team {
         let f = &world.field;
         let placing = matches!(ctx.situation, Situation::Placement { .. });
         if !placing
-            && (f.in_our_defense_area(ball.pos, 0.05) || f.in_their_defense_area(ball.pos, 0.05))
+            && (f.in_our_defense_area(ball.pos, skills::KEEPER_BALL_MARGIN)
+                || f.in_their_defense_area(ball.pos, 0.05))
         {
             return None;
         }
@@ -1073,6 +1082,37 @@ fn keeper_clear_of_ball(f: &Field, target: Vec2, ball: Vec2) -> Vec2 {
         })
         .find(|p| f.contains(*p, -0.12))
         .unwrap_or(ball + Vec2::new(keep, 0.0))
+}
+
+/// A ball rolling during a stoppage must pass every robot at the STOP distance too: a robot
+/// near the rest of its path (or heading to a spot near it) steps aside, square to the path,
+/// on its own side of it.
+fn dodge_rolling_ball(target: Vec2, pos: Vec2, ball: &Ball, skill: &SkillContext) -> Vec2 {
+    let speed = ball.vel.norm();
+    if speed < 0.3 {
+        return target;
+    }
+    let dir = ball.vel / speed;
+    let roll = if ball.sliding {
+        StraightBall::kicked(&skill.ball_params, ball.pos, ball.vel)
+    } else {
+        StraightBall::with_switch_speed(&skill.ball_params, ball.pos, ball.vel, speed)
+    };
+    let end = ball.pos + dir * roll.stop_distance();
+    let keep = STOP_DISTANCE + 0.15;
+    let near = |p: Vec2| motion::dist_point_segment(p, ball.pos, end) < keep;
+    if !near(pos) && !near(target) {
+        return target;
+    }
+    let normal = Vec2::new(-dir.y, dir.x);
+    let side = if (pos - ball.pos).dot(&normal) >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    };
+    let along = (target - ball.pos).dot(&dir);
+    let across = (target - ball.pos).dot(&normal) * side;
+    ball.pos + dir * along + normal * side * across.max(keep + 0.1)
 }
 
 /// Moves a position target so it obeys the situation's placement rules.

@@ -314,6 +314,10 @@ pub fn best_shot(world: &World, from: Vec2, exclude: Option<u32>) -> Option<(Vec
     Some(((a + b) / 2.0, angle))
 }
 
+/// Balls this close (m) outside our defense area are the keeper's: field robots leave them
+/// alone (they could not get behind them without entering the area).
+pub const KEEPER_BALL_MARGIN: f32 = 0.05;
+
 /// The goalkeeper: on the line between ball and goal centre, on the ball's path when a shot
 /// comes, clearing a slow ball out of the defense area.
 pub fn goalie(
@@ -357,8 +361,9 @@ pub fn goalie(
             return cmd;
         }
     }
-    // A slow ball in our defense area: clear it towards the side of the field.
-    if f.in_our_defense_area(ball.pos, -0.02) && ball.vel.norm() < 0.6 {
+    // A slow ball in our defense area, or so close to it that no field robot plays it (see
+    // `KEEPER_BALL_MARGIN`): clear it towards the side of the field.
+    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && ball.vel.norm() < 0.6 {
         let side = if ball.pos.y >= 0.0 { 1.0 } else { -1.0 };
         let dir = Vec2::new(1.0, 0.6 * side);
         let kick = Kick {

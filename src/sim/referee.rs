@@ -7,7 +7,7 @@
 //! on a spot because a team cannot place it, the kickoff position) it returns a `RefAction`
 //! for the runner to apply, so it never reaches into the physics itself.
 
-use super::world::{SimWorld, WorldEvent};
+use super::world::{SimRobot, SimWorld, WorldEvent};
 use crate::config::{SimRefereeConfig, TeamColor};
 use crate::geometry::{Field, Vec2};
 use crate::proto::Referee;
@@ -20,6 +20,10 @@ const BALL_MOVED: f32 = 0.05;
 const PLACEMENT_TOLERANCE: f32 = 0.15;
 const MAX_GOAL_HEIGHT: f32 = 0.15;
 const LINE_MARGIN: f32 = 0.2;
+/// Robots closer than two radii plus this (m) are in contact.
+const PUSH_CONTACT: f32 = 0.01;
+/// A robot in contact driving into another faster than this (m/s) pushes it.
+const PUSH_SPEED: f32 = 0.2;
 /// Referee time 0 in Unix microseconds (fixed, so recorded matches are byte-for-byte the same).
 pub const EPOCH_US: u64 = 1_700_000_000_000_000;
 
@@ -31,15 +35,18 @@ pub enum FoulKind {
     BallDistance,
     DoubleTouch,
     KeeperHolding,
+    /// Pushing an opponent into a defense area (the pushed robot is not at fault).
+    Pushing,
 }
 
 impl FoulKind {
-    pub const ALL: [FoulKind; 5] = [
+    pub const ALL: [FoulKind; 6] = [
         FoulKind::DefenseArea,
         FoulKind::StopSpeed,
         FoulKind::BallDistance,
         FoulKind::DoubleTouch,
         FoulKind::KeeperHolding,
+        FoulKind::Pushing,
     ];
 
     pub fn name(self) -> &'static str {
@@ -49,6 +56,7 @@ impl FoulKind {
             FoulKind::BallDistance => "ball_distance",
             FoulKind::DoubleTouch => "double_touch",
             FoulKind::KeeperHolding => "keeper_holding",
+            FoulKind::Pushing => "pushing",
         }
     }
 }
@@ -670,11 +678,37 @@ impl GameController {
                 self.teams[ti].in_defense[idx] = inside;
                 if inside && !was {
                     let ball = world.ball.pos;
-                    self.stopping_foul(team, r.id, FoulKind::DefenseArea, ball);
+                    match self.pusher_of(world, r) {
+                        Some((t, id)) => self.stopping_foul(t, id, FoulKind::Pushing, ball),
+                        None => self.stopping_foul(team, r.id, FoulKind::DefenseArea, ball),
+                    }
                     return;
                 }
             }
         }
+    }
+
+    /// The opponent pushing `victim` now, if any: in contact with it and driving into it
+    /// faster than the victim drives back (the rules' pushing; a robot pushed into a defense
+    /// area is not at fault, its pusher is).
+    fn pusher_of(&self, world: &SimWorld, victim: &SimRobot) -> Option<(TeamColor, u32)> {
+        let contact = 2.0 * self.robot_radius + PUSH_CONTACT;
+        world
+            .robots
+            .iter()
+            .filter(|a| a.present && a.team != victim.team)
+            .filter_map(|a| {
+                let d = victim.pos - a.pos;
+                let dist = d.norm();
+                if dist > contact || dist < 1e-6 {
+                    return None;
+                }
+                let n = d / dist;
+                let drive = a.vel.dot(&n);
+                (drive > PUSH_SPEED && drive > -victim.vel.dot(&n)).then_some((drive, a))
+            })
+            .max_by(|x, y| x.0.total_cmp(&y.0))
+            .map(|(_, a)| (a.team, a.id))
     }
 
     fn keeper_holding(&mut self, world: &SimWorld) {
