@@ -274,6 +274,13 @@ impl Team {
             }
         }
         out.extend(self.field_players(world, &field_robots, ctx, &skill, keeper_kicks));
+        if matches!(
+            ctx.situation,
+            Situation::Stop | Situation::FreeKick { ours: false }
+        ) && let Some(ball) = world.ball
+        {
+            escape_ball_circle(world, ball.pos, goalie_id, &skill, &mut out);
+        }
         self.guard(world, ctx, goalie_id, &skill, &mut out);
         if let Some(id) = self.trace_robot {
             let robot = world.our_robot(id);
@@ -1082,6 +1089,69 @@ fn keeper_clear_of_ball(f: &Field, target: Vec2, ball: Vec2) -> Vec2 {
         })
         .find(|p| f.contains(*p, -0.12))
         .unwrap_or(ball + Vec2::new(keep, 0.0))
+}
+
+/// Robots closer than this (m, centre to ball) in STOP get out of the circle by [`escape_ball_circle`].
+const ESCAPE_DISTANCE: f32 = 0.6;
+
+/// In STOP (and before the opponents' free kick) a robot inside the STOP circle that is not
+/// already leaving it drives straight out, the open way: of 16 directions, the one that gains
+/// the most distance from the ball in 0.3 s without leaving the run-off area, crossing a goal's
+/// walls or entering a defense area (ours: field robots). The planner, whose goal lies outside the
+/// circle, stalls inside it when the ball pins the robot against the walls (a run-off corner,
+/// the keeper in its goal).
+fn escape_ball_circle(
+    world: &World,
+    ball: Vec2,
+    goalie: Option<u32>,
+    skill: &SkillContext,
+    out: &mut [RobotCommand],
+) {
+    let f = &world.field;
+    let radius = skill.config.robot.radius;
+    let speed = skill.limits.vel_max.min(STOP_SPEED);
+    let (xmax, ymax) = (
+        f.half_length + f.boundary_width - radius - 0.02,
+        f.half_width + f.boundary_width - radius - 0.02,
+    );
+    let in_goal_walls = |p: Vec2| {
+        p.x.abs() > f.half_length
+            && p.y.abs() > f.goal_width / 2.0 - radius - 0.01
+            && p.y.abs() < f.goal_width / 2.0 + radius + 0.03
+    };
+    for c in out.iter_mut() {
+        let Some(r) = world.our_robot(c.id) else {
+            continue;
+        };
+        let away = r.pos - ball;
+        let dist = away.norm();
+        if !(1e-4..ESCAPE_DISTANCE).contains(&dist) || c.vel.dot(&(away / dist)) > 0.3 {
+            continue;
+        }
+        let keeper = Some(r.id) == goalie;
+        let open = |p: Vec2| {
+            p.x.abs() <= xmax
+                && p.y.abs() <= ymax
+                && !in_goal_walls(p)
+                && !in_goal_walls((p + r.pos) / 2.0)
+                && (keeper || !f.in_our_defense_area(p, GUARD_OWN_AREA_MARGIN))
+                && !f.in_their_defense_area(p, GUARD_THEIR_AREA_MARGIN)
+        };
+        let best = (0..16)
+            .map(|i| {
+                let a = i as f32 * std::f32::consts::TAU / 16.0;
+                Vec2::new(a.cos(), a.sin())
+            })
+            .filter(|d| open(r.pos + d * speed * 0.3))
+            .max_by(|a, b| {
+                let da = (r.pos + a * speed * 0.3 - ball).norm();
+                let db = (r.pos + b * speed * 0.3 - ball).norm();
+                da.total_cmp(&db)
+            });
+        if let Some(d) = best {
+            c.vel = d * speed;
+        }
+    }
 }
 
 /// A ball rolling during a stoppage must pass every robot at the STOP distance too: a robot
