@@ -614,7 +614,10 @@ impl Team {
                     rest.retain(|x| x.id != rid);
                     let obs = self.obstacles(world, r.id, ctx, false);
                     let cmd = if plan.kicked && ball.vel.norm() > 0.3 {
-                        skills::receive(skill, r, &ball, &obs, &skill.limits)
+                        skills::one_touch_shot(skill, world, r, &ball, &obs, &skill.limits)
+                            .unwrap_or_else(|| {
+                                skills::receive(skill, r, &ball, &obs, &skill.limits)
+                            })
                     } else {
                         let face = angle_of(ball.pos - plan.point);
                         let goal = plan.point - plan.dir * skill.touch_distance();

@@ -238,6 +238,49 @@ pub fn interception(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> Option<(V
     .map(|i| (i.point, i.time))
 }
 
+/// Largest turn (rad) from the ball's way to the shot that a one-touch redirect takes; wider
+/// turns are received first.
+const MAX_REDIRECT: f32 = 1.0;
+/// Smallest open goal angle (rad) from the interception point worth a one-touch shot.
+const MIN_REDIRECT_OPEN: f32 = 0.08;
+
+/// A one-touch shot at the goal: when the goal is open from where `robot` meets the moving ball
+/// and the redirect angle is small, it stands at the interception point facing the best open
+/// point, with the kick armed: the kicker fires as the ball arrives. `None` when a one-touch
+/// shot is not on (then [`receive`]).
+pub fn one_touch_shot(
+    ctx: &SkillContext,
+    world: &World,
+    robot: &Robot,
+    ball: &Ball,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+) -> Option<RobotCommand> {
+    let speed = ball.vel.norm();
+    if speed < 0.5 {
+        return None;
+    }
+    let (point, _) = interception(ctx, robot, ball)?;
+    let (aim, open) = best_shot(world, point, Some(robot.id))?;
+    let out = aim - point;
+    if open < MIN_REDIRECT_OPEN || out.norm() < 1e-3 {
+        return None;
+    }
+    let out = out.normalize();
+    // The turn the kick gives the ball: 0 when it runs on straight at the goal.
+    let along = ball.vel / speed;
+    if along.dot(&out).clamp(-1.0, 1.0).acos() > MAX_REDIRECT {
+        return None;
+    }
+    let goal = point - out * ctx.touch_distance();
+    let mut cmd = go_to(ctx, robot, goal, angle_of(out), obstacles, limits);
+    cmd.kick = Some(Kick {
+        mode: KickMode::Flat,
+        speed: ctx.config.kick.flat_max_speed,
+    });
+    Some(cmd)
+}
+
 /// Receives a moving ball: stands on its path at the interception point, facing it, with the
 /// dribbler on to damp it.
 pub fn receive(
@@ -464,5 +507,50 @@ mod tests {
         );
         let s = defender_spot(&f, Vec2::new(-5.5, 3.5), 0.2, 0.0);
         assert!(!f.in_our_defense_area(s, 0.1), "{s:?}");
+    }
+
+    #[test]
+    fn one_touch_shot_only_when_the_goal_is_open_and_the_turn_small() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let period = 1.0 / 60.0;
+        let ctx = SkillContext {
+            config: &config,
+            field: &field,
+            ball_params: config.ball_params(),
+            limits: MoveLimits {
+                vel_max: 3.0,
+                acc_max: 4.0,
+                clearance: 0.12,
+                period,
+            },
+            period,
+        };
+        let mut world = World::empty(field);
+        let robot = Robot::at_rest(2, Vec2::new(3.0, -0.5), 0.0);
+        let rolling = |pos: Vec2, vel: Vec2| Ball {
+            pos,
+            vel,
+            z: 0.0,
+            sliding: false,
+        };
+        // From behind on the left, running on towards the goal's side: a ~40° turn.
+        let from_behind = rolling(Vec2::new(1.0, 1.0), Vec2::new(2.4, -1.8));
+        let cmd = one_touch_shot(&ctx, &world, &robot, &from_behind, &[], &ctx.limits)
+            .expect("a one-touch shot is on");
+        assert!(cmd.kick.is_some_and(|k| k.mode == KickMode::Flat));
+        // From the goal's side the turn is ~180°: receive instead.
+        let from_goal = rolling(Vec2::new(5.0, -0.5), Vec2::new(-3.0, 0.0));
+        assert!(one_touch_shot(&ctx, &world, &robot, &from_goal, &[], &ctx.limits).is_none());
+        // The goal walled off: no shot to redirect to.
+        for (i, y) in [-0.8f32, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8]
+            .iter()
+            .enumerate()
+        {
+            world
+                .theirs
+                .push(Robot::at_rest(i as u32, Vec2::new(5.9, *y), 0.0));
+        }
+        assert!(one_touch_shot(&ctx, &world, &robot, &from_behind, &[], &ctx.limits).is_none());
     }
 }
