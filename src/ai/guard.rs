@@ -105,7 +105,8 @@ pub fn defense_zone(field: &Field, ours: bool, margin: f32) -> Zone {
 
 /// The velocity command `v` of `robot`, limited so that it never heads into `zones` faster
 /// than it can brake (at `BRAKE`, one `period` of delay), and never deeper into a zone it is in;
-/// then capped at `vel_max` when the guard changed it.
+/// a robot already over that braking curve towards a defense area keeps only its sideways
+/// speed (all its acceleration brakes); then capped at `vel_max` when the guard changed it.
 pub fn limit(robot: &Robot, v: Vec2, zones: &[Zone], period: f32, vel_max: f32) -> Vec2 {
     let mut v = v;
     let mut changed = false;
