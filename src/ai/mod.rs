@@ -6,7 +6,7 @@
 
 pub mod attack;
 pub mod context;
-mod guard;
+pub mod guard;
 pub mod motion;
 pub mod roles;
 pub mod sim_team;
