@@ -1084,14 +1084,25 @@ fn keeper_clear_of_ball(f: &Field, target: Vec2, ball: Vec2) -> Vec2 {
     }
     let d = target - ball;
     let base = if d.norm() > 1e-3 { d.y.atan2(d.x) } else { 0.0 };
+    nearest_on_circle(ball, keep, base, |p| f.contains(p, -0.12))
+        .unwrap_or(ball + Vec2::new(keep, 0.0))
+}
+
+/// The point of the circle (`center`, `radius`) nearest the direction `base` (an angle) where
+/// `ok` holds: tried in steps of 0.17 rad to either side, up to half a turn.
+fn nearest_on_circle(
+    center: Vec2,
+    radius: f32,
+    base: f32,
+    ok: impl Fn(Vec2) -> bool,
+) -> Option<Vec2> {
     (0..=18)
         .flat_map(|i| [i as f32, -(i as f32)])
         .map(|i| {
             let a = base + i * 0.17;
-            ball + Vec2::new(a.cos(), a.sin()) * keep
+            center + Vec2::new(a.cos(), a.sin()) * radius
         })
-        .find(|p| f.contains(*p, -0.12))
-        .unwrap_or(ball + Vec2::new(keep, 0.0))
+        .find(|p| ok(*p))
 }
 
 /// Robots closer than this (m, centre to ball) in STOP get out of the circle by [`escape_ball_circle`].
@@ -1217,14 +1228,7 @@ fn clamp_to_situation(mut t: Vec2, f: &Field, ctx: &Context, ball: Vec2) -> Vec2
                         && f.contains(p, 0.0)
                 };
                 let base = dir.y.atan2(dir.x);
-                t = (0..=18)
-                    .flat_map(|i| [i as f32, -(i as f32)])
-                    .map(|i| {
-                        let a = base + i * 0.17;
-                        ball + Vec2::new(a.cos(), a.sin()) * keep
-                    })
-                    .find(|p| clear(*p))
-                    .unwrap_or(ball + dir * keep);
+                t = nearest_on_circle(ball, keep, base, clear).unwrap_or(ball + dir * keep);
             }
         }
         _ => {}
