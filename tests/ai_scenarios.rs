@@ -193,6 +193,56 @@ fn ball_placement_succeeds_within_30_s_from_3_m() {
     );
 }
 
+/// A ball against the wall behind our goal line, in the corner: nobody can get behind it, so
+/// the placer must take it on its dribbler from the field side and pull it out (seed 11 once
+/// lost 30 s here: the placer hovered 3 cm short of the ball, switching between creeping in
+/// and carrying).
+#[test]
+fn a_ball_against_the_wall_behind_the_goal_line_is_placed() {
+    let target = Vec2::new(-5.8, -4.3);
+    let ball = Vec2::new(-6.27, -4.31);
+    let mut s = Scenario::new(
+        &[(9, Vec2::new(-5.8, 0.0)), (1, Vec2::new(-5.1, -4.0))],
+        &[],
+        ball,
+        Vec2::zeros(),
+    );
+    let placing = ctx(Situation::Placement { ours: true, target });
+    let took = s.run_until(&placing, 15.0, |s| {
+        let b = &s.world.ball;
+        (b.pos - target).norm() < 0.15 && b.vel.norm() < 0.05
+    });
+    assert!(
+        took.is_some(),
+        "ball at {:?}, placer at {:?}",
+        s.world.ball.pos,
+        s.robot(TeamColor::Blue, 1).pos
+    );
+}
+
+/// A robot caught in the run-off corner behind the ball when STOP begins leaves the circle
+/// the open way (towards the field), not deeper into the corner where 0.5 m cannot be had.
+#[test]
+fn a_robot_in_the_corner_behind_the_ball_gets_out_of_the_stop_circle() {
+    let ball = Vec2::new(-5.8, -4.3);
+    let mut s = Scenario::new(
+        &[(9, Vec2::new(-5.8, 0.0)), (1, Vec2::new(-6.16, -4.35))],
+        &[],
+        ball,
+        Vec2::zeros(),
+    );
+    let stop = ctx(Situation::Stop);
+    let out = s.run_until(&stop, 2.0, |s| {
+        (s.robot(TeamColor::Blue, 1).pos - s.world.ball.pos).norm() > 0.55
+    });
+    assert!(
+        out.is_some(),
+        "robot at {:?}, ball at {:?}",
+        s.robot(TeamColor::Blue, 1).pos,
+        s.world.ball.pos
+    );
+}
+
 #[test]
 fn the_keeper_stops_a_straight_shot_at_4_m_s() {
     let start = Vec2::new(-2.0, 0.3);

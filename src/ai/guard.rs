@@ -18,6 +18,9 @@ pub const BRAKE: f32 = 2.5;
 /// A robot faster towards a defense area than the braking curve allows by more than this (m/s;
 /// it lags its commands, robots push) gets every bit of its acceleration for braking.
 const OVER_CURVE: f32 = 0.0;
+/// Speed (m/s) at which a robot inside a defense area's margin is sent back out: opponents
+/// crowding it towards their area would otherwise squeeze it in while it only holds still.
+const RETREAT: f32 = 0.5;
 
 /// A forbidden zone (for the robot's centre).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -104,8 +107,8 @@ pub fn defense_zone(field: &Field, ours: bool, margin: f32) -> Zone {
 }
 
 /// The velocity command `v` of `robot`, limited so that it never heads into `zones` faster
-/// than it can brake (at `BRAKE`, one `period` of delay), and never deeper into a zone it is in;
-/// a robot already over that braking curve towards a defense area keeps only its sideways
+/// than it can brake (at `BRAKE`, one `period` of delay), and never deeper into a zone it is in
+/// (out of a defense area's margin at [`RETREAT`]); a robot already over that braking curve towards a defense area keeps only its sideways
 /// speed (all its acceleration brakes); then capped at `vel_max` when the guard changed it.
 pub fn limit(robot: &Robot, v: Vec2, zones: &[Zone], period: f32, vel_max: f32) -> Vec2 {
     let mut v = v;
@@ -127,7 +130,11 @@ pub fn limit(robot: &Robot, v: Vec2, zones: &[Zone], period: f32, vel_max: f32) 
         }
         let room = d - now_in * period;
         let allowed = if d <= 0.0 {
-            0.0
+            if matches!(z, Zone::Rect { .. }) {
+                -RETREAT
+            } else {
+                0.0
+            }
         } else if room > 0.0 {
             (2.0 * BRAKE * room).sqrt()
         } else {
@@ -234,5 +241,19 @@ mod tests {
             120,
         );
         assert!(closest > -0.01, "entered the area by {closest}");
+    }
+
+    #[test]
+    fn a_robot_pushed_into_a_defense_area_margin_drives_back_out() {
+        // Inside the margin (d < 0), commanded to hold still or to creep further in.
+        let field = Field::default();
+        let zones = [defense_zone(&field, false, 0.12)];
+        let edge = field.half_length - field.defense_depth - 0.12;
+        let r = Robot::at_rest(1, Vec2::new(edge + 0.03, 0.0), 0.0);
+        for cmd in [Vec2::zeros(), Vec2::new(0.3, 0.5)] {
+            let v = limit(&r, cmd, &zones, 1.0 / 60.0, 3.0);
+            assert!(v.x <= -RETREAT + 1e-6, "{cmd:?} -> {v:?}");
+            assert!((v.y - cmd.y).abs() < 1e-6, "sideways kept: {v:?}");
+        }
     }
 }

@@ -12,6 +12,7 @@ pub mod roles;
 pub mod sim_team;
 pub mod skills;
 pub mod sweep_planner;
+pub mod threats;
 
 use crate::command::{Commands, Kick, RobotCommand};
 use crate::config::{Config, KickMode};
@@ -83,6 +84,9 @@ const NO_TOUCH_BALL_CLEARANCE: f32 = 0.3;
 const GUARD_BALL_DISTANCE: f32 = 0.5 + 0.09;
 const GUARD_OWN_AREA_MARGIN: f32 = 0.09 + 0.02;
 const GUARD_THEIR_AREA_MARGIN: f32 = 0.09 + 0.03;
+/// Closest (m, centre to centre) a marker's spot may be to its man: two radii and room to
+/// turn, so that marking never becomes pushing.
+const MARKER_MIN_GAP: f32 = 0.3;
 
 /// The pass the team is playing: the kicker's aim and the receiver's target.
 #[derive(Clone, Copy, Debug)]
@@ -118,6 +122,11 @@ pub struct Team {
     /// The referee's designated position (normalized frame) while one is announced: during a
     /// STOP before a free kick the ball will be placed there (by a team or by hand).
     designated: Option<Vec2>,
+    /// The placer that has the ball on its dribbler (see [`Team::place_ball`]).
+    place_holding: Option<u32>,
+    /// The opponents' likely receivers (their sweep), for the markers.
+    threats: threats::Threats,
+    threat_ids: Vec<u32>,
 }
 
 impl Team {
@@ -155,6 +164,9 @@ impl Team {
                 .ok()
                 .and_then(|v| v.parse().ok()),
             designated: None,
+            place_holding: None,
+            threats: threats::Threats::new(config),
+            threat_ids: Vec::new(),
         }
     }
 
@@ -273,6 +285,11 @@ impl Team {
                 out.push(self.goalie(world, g, ctx, &skill));
             }
         }
+        self.threat_ids = if matches!(ctx.situation, Situation::Running) {
+            self.threats.update(world).to_vec()
+        } else {
+            Vec::new()
+        };
         out.extend(self.field_players(world, &field_robots, ctx, &skill, keeper_kicks));
         if matches!(
             ctx.situation,
@@ -950,7 +967,13 @@ impl Team {
         let face = angle_of(-side);
         let heading_err = skills::wrap(face - r.orientation).abs();
         let lateral = (from_ball - side * from_ball.dot(&side)).norm();
-        let holding = from_ball.norm() < touch + 0.03 && heading_err < 0.25;
+        // Carry once the ball is on the dribbler, and keep carrying while it stays near: a
+        // single threshold a few cm out made the placer back off before it touched the ball
+        // and hover there (a ball against the wall, approached slowly).
+        let near = from_ball.norm();
+        let holding = (near < touch + 0.012 && heading_err < 0.25)
+            || (self.place_holding == Some(r.id) && near < touch + 0.04 && heading_err < 0.35);
+        self.place_holding = holding.then_some(r.id);
         let mut limits = skill.limits;
         let goal = if holding {
             // Carry: the robot's centre goes where the ball must end, plus the kicker offset.
@@ -970,7 +993,16 @@ impl Team {
                 radius: 0.1,
             });
         }
-        let mut cmd = skills::go_to(skill, r, goal, face, &o, &limits);
+        // The planner keeps goals within half the run-off area; a ball out there against the
+        // wall must still be reached, so the placer may go up to the wall (less its radius).
+        let mut reach = *skill.field;
+        let wall_gap = skill.config.robot.radius + 0.01;
+        reach.boundary_width = (2.0 * (reach.boundary_width - wall_gap)).max(reach.boundary_width);
+        let skill = SkillContext {
+            field: &reach,
+            ..*skill
+        };
+        let mut cmd = skills::go_to(&skill, r, goal, face, &o, &limits);
         cmd.dribbler = 1.0;
         cmd
     }
@@ -1025,20 +1057,40 @@ impl Team {
                     skills::defender_spot(f, ball, 0.25, 0.2),
                 );
                 if danger {
-                    // Mark the opponents nearest our goal, between them and the ball.
+                    // Mark, between them and the ball, the opponents their sweep says are the
+                    // likeliest receivers, then those nearest our goal.
                     let mut threats: Vec<&Robot> = world
                         .theirs
                         .iter()
                         .filter(|t| (t.pos - ball).norm() > 0.6 && t.pos.x < 2.0)
                         .collect();
+                    let rank = |t: &Robot| {
+                        self.threat_ids
+                            .iter()
+                            .position(|&id| id == t.id)
+                            .unwrap_or(usize::MAX)
+                    };
                     threats.sort_by(|a, b| {
-                        (a.pos - f.our_goal())
-                            .norm()
-                            .total_cmp(&(b.pos - f.our_goal()).norm())
+                        rank(a).cmp(&rank(b)).then(
+                            (a.pos - f.our_goal())
+                                .norm()
+                                .total_cmp(&(b.pos - f.our_goal()).norm()),
+                        )
                     });
-                    for (i, t) in threats.iter().take(2).enumerate() {
-                        let d = ball - t.pos;
-                        let spot = t.pos + d.normalize() * 0.35;
+                    // Not on the edge of our defense area: a marker there ends up pushing its
+                    // man (or being pushed) into it. A man whose spot that clamp brings within
+                    // touching distance stands at the area itself: the keeper and the
+                    // defenders cover him, the marker takes the next.
+                    let zone = guard::defense_zone(f, true, GUARD_OWN_AREA_MARGIN + 0.2);
+                    let spots = threats.iter().filter_map(|t| {
+                        let mut spot = t.pos + (ball - t.pos).normalize() * 0.35;
+                        let (dist, n) = zone.distance(spot);
+                        if dist < 0.0 {
+                            spot -= n * dist;
+                        }
+                        ((spot - t.pos).norm() >= MARKER_MIN_GAP).then_some(spot)
+                    });
+                    for (i, spot) in spots.take(2).enumerate() {
                         push(format!("marker{i}"), spot);
                     }
                 }
@@ -1109,11 +1161,12 @@ fn nearest_on_circle(
 const ESCAPE_DISTANCE: f32 = 0.6;
 
 /// In STOP (and before the opponents' free kick) a robot inside the STOP circle that is not
-/// already leaving it drives straight out, the open way: of 16 directions, the one that gains
-/// the most distance from the ball in 0.3 s without leaving the run-off area, crossing a goal's
-/// walls or entering a defense area (ours: field robots). The planner, whose goal lies outside the
-/// circle, stalls inside it when the ball pins the robot against the walls (a run-off corner,
-/// the keeper in its goal).
+/// already leaving it drives straight out, the open way: to the nearest exit point on a circle
+/// beyond [`ESCAPE_DISTANCE`] that it reaches on a straight line without leaving the run-off
+/// area, crossing a goal's walls, entering a defense area (ours: field robots) or brushing the
+/// ball. The planner, whose goal lies outside the circle, stalls inside it when the ball pins
+/// the robot against the walls (a run-off corner, the keeper in its goal); choosing by the way
+/// out, not by the first step, keeps a robot in a corner from heading deeper into it.
 fn escape_ball_circle(
     world: &World,
     ball: Vec2,
@@ -1133,6 +1186,8 @@ fn escape_ball_circle(
             && p.y.abs() > f.goal_width / 2.0 - radius - 0.01
             && p.y.abs() < f.goal_width / 2.0 + radius + 0.03
     };
+    // Closest a way out may pass the ball (centres): clear of a touch.
+    let brush = radius + skills::BALL_RADIUS + 0.03;
     for c in out.iter_mut() {
         let Some(r) = world.our_robot(c.id) else {
             continue;
@@ -1147,23 +1202,24 @@ fn escape_ball_circle(
             p.x.abs() <= xmax
                 && p.y.abs() <= ymax
                 && !in_goal_walls(p)
-                && !in_goal_walls((p + r.pos) / 2.0)
                 && (keeper || !f.in_our_defense_area(p, GUARD_OWN_AREA_MARGIN))
                 && !f.in_their_defense_area(p, GUARD_THEIR_AREA_MARGIN)
         };
-        let best = (0..16)
-            .map(|i| {
-                let a = i as f32 * std::f32::consts::TAU / 16.0;
-                Vec2::new(a.cos(), a.sin())
+        let way_open = |exit: Vec2| {
+            (1..=8).all(|i| {
+                let p = r.pos + (exit - r.pos) * (i as f32 / 8.0);
+                open(p) && (p - ball).norm() >= brush.min(dist)
             })
-            .filter(|d| open(r.pos + d * speed * 0.3))
-            .max_by(|a, b| {
-                let da = (r.pos + a * speed * 0.3 - ball).norm();
-                let db = (r.pos + b * speed * 0.3 - ball).norm();
-                da.total_cmp(&db)
-            });
-        if let Some(d) = best {
-            c.vel = d * speed;
+        };
+        let exit = (0..32)
+            .map(|i| {
+                let a = i as f32 * std::f32::consts::TAU / 32.0;
+                ball + Vec2::new(a.cos(), a.sin()) * (ESCAPE_DISTANCE + 0.05)
+            })
+            .filter(|e| way_open(*e))
+            .min_by(|a, b| (a - r.pos).norm().total_cmp(&(b - r.pos).norm()));
+        if let Some(e) = exit {
+            c.vel = (e - r.pos).normalize() * speed;
         }
     }
 }
