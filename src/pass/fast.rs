@@ -23,7 +23,7 @@ use super::frame::{Frame, Hit, Outcome};
 use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
-use crate::physics::{time_1d, time_2d, time_2d_at_most, time_2d_lower_bound};
+use crate::physics::{time_1d, time_2d, time_2d_at_most, time_2d_exceeds, time_2d_lower_bound};
 use rayon::prelude::*;
 
 mod paths;
@@ -62,15 +62,18 @@ pub fn outcomes(frame: &Frame, actions: &[Action], speeds: usize) -> Vec<Outcome
         .zip(actions.par_chunks(speeds))
         .enumerate()
         .for_each_init(
-            || (Fallback::default(), Vec::new(), Vec::new()),
-            |(fallback, ours, theirs), (chunk, (out, acts))| {
+            || {
+                let splits = vec![f32::NAN; frame.robots.len()];
+                (Fallback::default(), Vec::new(), Vec::new(), splits)
+            },
+            |(fallback, ours, theirs, splits), (chunk, (out, acts))| {
                 line_bounds(frame, acts[0].dir, ours, theirs);
                 let (mut hint_ours, mut hint_theirs) = (None, None);
                 for (j, (o, a)) in out.iter_mut().zip(acts).enumerate() {
                     let path = paths.path(frame, chunk * speeds + j, a, fallback);
                     *o = Outcome {
-                        ours: first_of_team(frame, &path, ours, &mut hint_ours),
-                        theirs: first_of_team(frame, &path, theirs, &mut hint_theirs),
+                        ours: first_of_team(frame, &path, ours, &mut hint_ours, splits),
+                        theirs: first_of_team(frame, &path, theirs, &mut hint_theirs, splits),
                     };
                 }
             },
@@ -114,11 +117,16 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 }
 
 /// Exactly `time_2d_lower_bound(..) <= tk && time_2d(..) <= tk` (the acceptance test of
-/// `physics::intercept`); the cheap lower bound settles most calls, physics' early-deciding
-/// twin of the α search the rest.
+/// `physics::intercept`). The split bound (`time_2d_exceeds`, warm from this robot's last
+/// call in `split`) settles most "no"s first; a "no" it proves is the reference's "no" too,
+/// so the order of the tests changes nothing. Physics' early-deciding twin of the α search
+/// settles the rest.
 #[inline]
-fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> bool {
-    time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk && time_2d_at_most(p0, v, p1, vmax, amax, tk)
+fn reaches_by(r: &super::frame::SweepRobot, p1: Vec2, tk: f32, split: &mut f32) -> bool {
+    let (p0, v, vmax, amax) = (r.pos, r.vel, r.vmax, r.amax);
+    time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
+        && !time_2d_exceeds(p0, v, p1, vmax, amax, tk, split)
+        && time_2d_at_most(p0, v, p1, vmax, amax, tk)
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -148,6 +156,7 @@ fn scan(
     r: &super::frame::SweepRobot,
     start: usize,
     end: usize,
+    split: &mut f32,
 ) -> Option<Hit> {
     // Where the robot would stop along the line if it braked now, relative to it.
     let stop = b.v_along * b.v_along.abs() / (2.0 * r.amax);
@@ -164,7 +173,7 @@ fn scan(
             continue;
         }
         let p = path.pos(k);
-        if reaches_by(r.pos, r.vel, p, r.vmax, r.amax, tk) {
+        if reaches_by(r, p, tk, split) {
             return Some(Hit {
                 id: b.id,
                 k: k as u32,
@@ -174,6 +183,9 @@ fn scan(
     }
     None
 }
+
+/// One robot's search: its hit if it beats the best so far, given its split hint.
+type Search<'a> = dyn Fn(&LineBound, Option<Hit>, &mut f32) -> Option<Hit> + 'a;
 
 /// The team's first interceptor (earliest step, then lowest id) by branch and bound.
 ///
@@ -190,6 +202,7 @@ fn first_of_team(
     path: &Path,
     team: &[LineBound],
     hint: &mut Option<usize>,
+    splits: &mut [f32],
 ) -> Option<Hit> {
     if path.n == 0 {
         *hint = None;
@@ -201,8 +214,7 @@ fn first_of_team(
         .chain((0..team.len()).filter(|&i| Some(i) != first));
     let mut best: Option<Hit> = None;
     let mut winner = None;
-    let mut visit = |best: &mut Option<Hit>,
-                     search: &dyn Fn(&LineBound, Option<Hit>) -> Option<Hit>| {
+    let mut visit = |best: &mut Option<Hit>, search: &Search| {
         for i in order.clone() {
             let b = &team[i];
             if let Some(h) = *best {
@@ -212,15 +224,17 @@ fn first_of_team(
                     break;
                 }
             }
-            if let Some(h) = search(b, *best) {
+            if let Some(h) = search(b, *best, &mut splits[b.robot]) {
                 *best = Some(h);
                 winner = Some(i);
             }
         }
     };
-    visit(&mut best, &|b, best| search_samples(frame, path, b, best));
+    visit(&mut best, &|b, best, split| {
+        search_samples(frame, path, b, best, split)
+    });
     if best.is_none() && path.last_at_rest && path.reach[path.n - 1] {
-        visit(&mut best, &|b, best| search_rest(frame, path, b, best));
+        visit(&mut best, &|b, best, _| search_rest(frame, path, b, best));
     }
     *hint = winner;
     best
@@ -229,7 +243,13 @@ fn first_of_team(
 /// The first sample robot `b` reaches if it beats `best` (earlier step, or the same step and
 /// a lower id); `None` when it provably does not.
 #[inline]
-fn search_samples(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> Option<Hit> {
+fn search_samples(
+    frame: &Frame,
+    path: &Path,
+    b: &LineBound,
+    best: Option<Hit>,
+    split: &mut f32,
+) -> Option<Hit> {
     let along = path.along;
     let dt = frame.dt;
     // Steps at or beyond this cannot win; u64 avoids overflow at u32::MAX.
@@ -258,7 +278,7 @@ fn search_samples(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) 
         let x = x_stop.max(s_lo - ALONG_PAD).min(s_hi + ALONG_PAD);
         let t_last = (block_end - 1) as f32 * dt;
         if shrink(time_1d(x - b.along, b.v_along, b.vcap, r.amax)) <= t_last {
-            if let Some(h) = scan(frame, path, b, r, k, block_end) {
+            if let Some(h) = scan(frame, path, b, r, k, block_end, split) {
                 return Some(h);
             }
         }

@@ -450,11 +450,7 @@ fn solve_alpha(d: Vec2, v: Vec2, vmax: f32, amax: f32, goal: Goal) -> (f32, f32,
         s: other(0.5),
     };
     if n == 1 {
-        let k = 0.5 / amax;
-        let e = Vec2::new(d.x - v.x * v.x.abs() * k, d.y - v.y * v.y.abs() * k);
-        let en = e.norm();
-        let seed = if en > 0.0 { e.x.abs() / en } else { 0.5 };
-        let seed = seed.clamp(1e-3, 1.0 - 1e-6);
+        let seed = braking_seed(d, v, amax).clamp(1e-3, 1.0 - 1e-6);
         // The ends' axis times (one axis with no share never arrives, the other has the full
         // limits) bound the search from below; only a decision needs them.
         let (t0, t1) = match goal {
@@ -583,6 +579,114 @@ pub fn time_2d_lower_bound(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -
     along.max(across) * (1.0 - 1e-5)
 }
 
+/// Probes of the split search in [`time_2d_exceeds`]: enough to settle most clear "no"s from
+/// a warm hint; the rest are left to the exact decision.
+const SPLIT_PROBES: usize = 4;
+
+/// One axis at share `k` (k > 0): its time, and a lower bound on its time at every share
+/// k' ≤ k (the envelope the split bound needs).
+///
+/// Without a window ([`axis_window`]) the time never rises with the share, so the envelope is
+/// the time itself. With one, the time falls up to the braking point k_b, rises to k* and falls
+/// again: the only other candidate for the minimum over (0, k] is the braking point itself,
+/// where the axis brakes from u straight onto its target, in time 2d/u (whatever the share:
+/// one constant deceleration over d). It is taken as soon as k is within 1e-4 (relative) of
+/// k_b, so that rounding near the square-root singularity there never matters.
+#[inline(always)]
+fn axis_probe(dx: f32, v0: f32, vmax: f32, amax: f32, k: f32) -> (f32, f32) {
+    let t = time_1d(dx, v0, vmax * k, amax * k);
+    let (d, u) = if dx < 0.0 { (-dx, -v0) } else { (dx, v0) };
+    // The window's conditions, and k ≥ k_b·(1 − 1e-4) with k_b = u²/(2·amax·d).
+    if u > 0.0 && d * amax > u * vmax && k * (2.0 * amax * d) >= u * u * (1.0 - 1e-4) {
+        (t, t.min(2.0 * d / u))
+    } else {
+        (t, t)
+    }
+}
+
+/// Proves `time_2d(p0, v0, p1, vmax, amax) > t` where it can; `false` means "not proven"
+/// (the answer may be either). Cheap: at most [`SPLIT_PROBES`] pairs of 1D times, no window
+/// or seed set-up, and usually one pair when `hint` (a cos α, carried from call to call by
+/// the caller; NaN for none) comes from a nearby target.
+///
+/// Why it is valid: write X(c) for the lowest x time at any share c' ≤ c and Y(c) for the
+/// lowest y time at any split c' ≥ c, i.e. any sin α ≤ sqrt(1 − c²) (both from
+/// [`axis_probe`]). With probes c_lo ≤ c_hi, every split below c_lo has Tx ≥ X(c_lo), every
+/// split above c_hi has Ty ≥ Y(c_hi), and every split between has Tx ≥ X(c_hi) and
+/// Ty ≥ Y(c_lo). So
+/// min(X(c_lo), Y(c_hi), max(X(c_hi), Y(c_lo))) bounds every split's time from below, and
+/// `time_2d` returns one split's time. The bound is shrunk by 1e-4 (relative and absolute s),
+/// far above the rounding of the 1D times (the same monotonicity the exact search's own
+/// floors rest on, see [`settled_floor`]). Robots with an idle axis (`solve_alpha`'s 1D
+/// cases) give X = 0 or Y = 0, so they are never rejected here.
+///
+/// The probes refine the split like the exact search's first step (as if each time were
+/// inversely proportional to its share), bracketed by the probes so far; the last probe is
+/// left in `hint`.
+#[inline]
+pub fn time_2d_exceeds(
+    p0: Vec2,
+    v0: Vec2,
+    p1: Vec2,
+    vmax: f32,
+    amax: f32,
+    t: f32,
+    hint: &mut f32,
+) -> bool {
+    let d = p1 - p0;
+    let mut c = if hint.is_nan() {
+        braking_seed(d, v0, amax)
+    } else {
+        *hint
+    };
+    c = c.clamp(1e-4, 1.0 - 1e-6);
+    // The bracket: at c = 0 the x axis has no share (X = ∞), at c = 1 the y axis has none.
+    let (mut c_lo, mut x_lo, mut y_lo) = (0.0f32, f32::INFINITY, f32::NEG_INFINITY);
+    let (mut c_hi, mut x_hi, mut y_hi) = (1.0f32, f32::NEG_INFINITY, f32::INFINITY);
+    let mut s = (1.0 - c * c).max(0.0).sqrt();
+    for _ in 0..SPLIT_PROBES {
+        *hint = c;
+        let (tx, x) = axis_probe(d.x, v0.x, vmax, amax, c);
+        let (ty, y) = axis_probe(d.y, v0.y, vmax, amax, s);
+        if x.is_nan() || y.is_nan() {
+            return false;
+        }
+        if x >= y {
+            (c_lo, x_lo, y_lo) = (c, x, y);
+        } else {
+            (c_hi, x_hi, y_hi) = (c, x, y);
+        }
+        let floor = x_lo.min(y_hi).min(x_hi.max(y_lo));
+        if floor * (1.0 - 1e-4) - 1e-4 > t {
+            return true;
+        }
+        if tx.max(ty) <= t {
+            // This split arrives in time: most likely a "yes", for the exact decision.
+            return false;
+        }
+        let (kx, ky) = (x * c, y * s);
+        let norm = (kx * kx + ky * ky).sqrt();
+        let next = kx / norm;
+        if next > c_lo && next < c_hi {
+            (c, s) = (next, ky / norm);
+        } else {
+            c = 0.5 * (c_lo + c_hi);
+            s = (1.0 - c * c).max(0.0).sqrt();
+        }
+    }
+    false
+}
+
+/// The cos α of the direction from the braking point to the target (exact for a robot at
+/// rest): the α search's first guess.
+#[inline(always)]
+fn braking_seed(d: Vec2, v: Vec2, amax: f32) -> f32 {
+    let k = 0.5 / amax;
+    let e = Vec2::new(d.x - v.x * v.x.abs() * k, d.y - v.y * v.y.abs() * k);
+    let en = e.norm();
+    if en > 0.0 { e.x.abs() / en } else { 0.5 }
+}
+
 /// A 2D trajectory: two [`Traj1d`] with the α-split limits, finishing together.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj2d {
@@ -702,6 +806,34 @@ mod tests {
             decided as f32 / n as f32
         );
         assert!(decided < full, "{decided} vs {full}");
+    }
+
+    /// The split bound never proves a "no" that `time_2d` contradicts, whatever the hint, and
+    /// it does prove most clear "no"s.
+    #[test]
+    fn exceeds_is_a_valid_bound() {
+        let mut r = uniform(0x0bad_5eed);
+        let (mut proven, mut clear_no) = (0u32, 0u32);
+        for _ in 0..50_000 {
+            let d = Vec2::new(r(-12.0, 12.0), r(-9.0, 9.0));
+            let v = Vec2::new(r(-4.0, 4.0), r(-4.0, 4.0));
+            let t = time_2d(Vec2::zeros(), v, d, 3.0, 4.5);
+            for goal in [t * r(0.5, 1.0), t - r(0.0, 1e-3), t * r(0.0, 1.5)] {
+                let mut hint = if r(0.0, 1.0) < 0.2 {
+                    f32::NAN
+                } else {
+                    r(-0.5, 1.5)
+                };
+                let yes = time_2d_exceeds(Vec2::zeros(), v, d, 3.0, 4.5, goal, &mut hint);
+                assert!(!yes || t > goal, "d {d:?} v {v:?} t {t} goal {goal}");
+                if t > goal * 1.05 {
+                    clear_no += 1;
+                    proven += yes as u32;
+                }
+            }
+        }
+        println!("proven {proven} of {clear_no} clear no's");
+        assert!(proven * 2 > clear_no, "{proven} of {clear_no}");
     }
 
     #[test]
