@@ -26,7 +26,9 @@ use crate::geometry::Vec2;
 use crate::physics::{time_1d, time_2d, time_2d_at_most, time_2d_exceeds, time_2d_lower_bound};
 use rayon::prelude::*;
 
+mod lanes;
 mod paths;
+use lanes::LANES;
 use paths::{ALONG_PAD, Fallback, Path, PathTables};
 
 /// Relative and absolute slack (s) taken off every lower bound before it may reject.
@@ -58,27 +60,83 @@ pub fn outcomes(frame: &Frame, actions: &[Action], speeds: usize) -> Vec<Outcome
     let mut out = vec![Outcome::default(); actions.len()];
     let speeds = speeds.max(1);
     let paths = PathTables::new(frame, actions);
+    #[cfg(target_arch = "x86_64")]
+    let avx2 = std::is_x86_feature_detected!("avx2");
     out.par_chunks_mut(speeds)
         .zip(actions.par_chunks(speeds))
         .enumerate()
         .for_each_init(
-            || {
+            || -> Worker {
                 let splits = vec![f32::NAN; frame.robots.len()];
                 (Fallback::default(), Vec::new(), Vec::new(), splits)
             },
-            |(fallback, ours, theirs, splits), (chunk, (out, acts))| {
-                line_bounds(frame, acts[0].dir, ours, theirs);
-                let (mut hint_ours, mut hint_theirs) = (None, None);
-                for (j, (o, a)) in out.iter_mut().zip(acts).enumerate() {
-                    let path = paths.path(frame, chunk * speeds + j, a, fallback);
-                    *o = Outcome {
-                        ours: first_of_team(frame, &path, ours, &mut hint_ours, splits),
-                        theirs: first_of_team(frame, &path, theirs, &mut hint_theirs, splits),
-                    };
+            |state, (chunk, (out, acts))| {
+                let first = chunk * speeds;
+                #[cfg(target_arch = "x86_64")]
+                if avx2 {
+                    // SAFETY: the CPU has AVX2 (checked above).
+                    unsafe { direction_avx2(frame, &paths, first, acts, out, state) };
+                    return;
                 }
+                direction_plain(frame, &paths, first, acts, out, state);
             },
         );
     out
+}
+
+/// What a worker keeps from direction to direction: the fallback sampling buffers, the line
+/// bounds of each team, and each robot's split hint (see `time_2d_exceeds`; hints only steer
+/// bounds, so which thread saw which robot last changes no answer).
+type Worker = (Fallback, Vec<LineBound>, Vec<LineBound>, Vec<f32>);
+
+/// The outcomes of one direction's actions (`acts`, the first at grid index `first`).
+#[inline(always)]
+fn direction(
+    frame: &Frame,
+    paths: &PathTables,
+    first: usize,
+    acts: &[Action],
+    out: &mut [Outcome],
+    (fallback, ours, theirs, splits): &mut Worker,
+) {
+    line_bounds(frame, acts[0].dir, ours, theirs);
+    let (mut hint_ours, mut hint_theirs) = (None, None);
+    for (j, (o, a)) in out.iter_mut().zip(acts).enumerate() {
+        let path = paths.path(frame, first + j, a, fallback);
+        *o = Outcome {
+            ours: first_of_team(frame, &path, ours, &mut hint_ours, splits),
+            theirs: first_of_team(frame, &path, theirs, &mut hint_theirs, splits),
+        };
+    }
+}
+
+/// [`direction`] for any x86-64 (or other) CPU.
+#[inline(never)]
+fn direction_plain(
+    frame: &Frame,
+    paths: &PathTables,
+    first: usize,
+    acts: &[Action],
+    out: &mut [Outcome],
+    worker: &mut Worker,
+) {
+    direction(frame, paths, first, acts, out, worker)
+}
+
+/// [`direction`] compiled for AVX2, so that the batch bounds ([`lanes`]) run 8 lanes wide.
+/// The exact test ([`reaches_by`]) stays out of line, compiled like the reference (and AVX2
+/// alone has no fused multiply-add, so even inlined code would round the same).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn direction_avx2(
+    frame: &Frame,
+    paths: &PathTables,
+    first: usize,
+    acts: &[Action],
+    out: &mut [Outcome],
+    worker: &mut Worker,
+) {
+    direction(frame, paths, first, acts, out, worker)
 }
 
 /// The line bounds of every robot for direction `u`, per team, sorted by (k_min, id).
@@ -121,7 +179,7 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 /// call in `split`) settles most "no"s first; a "no" it proves is the reference's "no" too,
 /// so the order of the tests changes nothing. Physics' early-deciding twin of the α search
 /// settles the rest.
-#[inline]
+#[inline(never)]
 fn reaches_by(r: &super::frame::SweepRobot, p1: Vec2, tk: f32, split: &mut f32) -> bool {
     let (p0, v, vmax, amax) = (r.pos, r.vel, r.vmax, r.amax);
     time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
@@ -147,8 +205,10 @@ fn rest_lower_bound(r: &super::frame::SweepRobot, p: Vec2, vcap: f32) -> f32 {
 /// Steps per block of the block bound.
 const BLOCK: usize = 16;
 
-/// The first accepted step of `robot` in `start..end`.
-#[inline]
+/// The first accepted step of `robot` in `start..end`, [`LANES`] steps at a time: the
+/// along-line bound screens every step of a batch, the 2D bound ([`lanes::bound_2d`]) the
+/// steps it keeps, and the exact test ([`reaches_by`]) the rest, in order.
+#[inline(always)]
 fn scan(
     frame: &Frame,
     path: &Path,
@@ -160,32 +220,102 @@ fn scan(
 ) -> Option<Hit> {
     // Where the robot would stop along the line if it braked now, relative to it.
     let stop = b.v_along * b.v_along.abs() / (2.0 * r.amax);
-    for k in start..end {
-        if !path.reach[k] {
-            continue;
+    let mover = lanes::Mover {
+        vel: (r.vel.x, r.vel.y),
+        vmax: r.vmax,
+        amax: r.amax,
+        v_bound: lower_bound_speed(r),
+    };
+    let mut k0 = start;
+    while k0 < end {
+        let n = (end - k0).min(LANES);
+        // Steps past `end` are padded with the last one and masked off.
+        let mut along = [0.0; LANES];
+        let mut reach = [false; LANES];
+        if n == LANES {
+            along.copy_from_slice(&path.along[k0..k0 + LANES]);
+            reach.copy_from_slice(&path.reach[k0..k0 + LANES]);
+        } else {
+            for j in 0..LANES {
+                along[j] = path.along[k0 + j.min(n - 1)];
+                reach[j] = j < n && path.reach[k0 + j];
+            }
         }
-        let tk = k as f32 * frame.dt;
-        // The along-line bound at the offset within ALONG_PAD of the table's that is nearest
-        // the stop point (time_1d grows away from it).
-        let x = path.along[k] - b.along;
-        let x = stop.max(x - ALONG_PAD).min(x + ALONG_PAD);
-        if shrink(time_1d(x, b.v_along, b.vcap, r.amax)) > tk {
-            continue;
+        let mut x = [0.0; LANES];
+        let mut tk = [0.0; LANES];
+        let mut live = 0u32;
+        for j in 0..LANES {
+            // The along-line bound at the offset within ALONG_PAD of the table's that is
+            // nearest the stop point (time_1d grows away from it).
+            let xj = along[j] - b.along;
+            x[j] = lanes::min(lanes::max(stop, xj - ALONG_PAD), xj + ALONG_PAD);
+            // Exactly `k as f32 * dt`: integers this small are exact in f32, and so is their
+            // sum (which vectorizes where the conversion of k0 + j would not).
+            tk[j] = (k0 as f32 + j as f32) * frame.dt;
+            live |= (reach[j] as u32) << j;
         }
-        let p = path.pos(k);
-        if reaches_by(r, p, tk, split) {
-            return Some(Hit {
-                id: b.id,
-                k: k as u32,
-                point: p,
-            });
+        let (v, vcap, a) = (
+            lanes::splat(b.v_along),
+            lanes::splat(b.vcap),
+            lanes::splat(r.amax),
+        );
+        live &= lanes::keep(&lanes::time_1d(&x, &v, &vcap, &a), &tk, shrink);
+        if live != 0 {
+            let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
+            let mut pos = [Vec2::zeros(); LANES];
+            match path.rolling(k0, LANES) {
+                Some((start, dir, dist)) if n == LANES => {
+                    // `Path::pos`'s own expression, lane by lane.
+                    for j in 0..LANES {
+                        pos[j] = Vec2::new(start.x + dir.x * dist[j], start.y + dir.y * dist[j]);
+                        (dx[j], dy[j]) = (pos[j].x - r.pos.x, pos[j].y - r.pos.y);
+                    }
+                }
+                _ => {
+                    for j in 0..n {
+                        if live & (1 << j) != 0 {
+                            pos[j] = path.pos(k0 + j);
+                            (dx[j], dy[j]) = (pos[j].x - r.pos.x, pos[j].y - r.pos.y);
+                        }
+                    }
+                }
+            }
+            // The split hint, else a middling split (any is valid).
+            let c0 = if split.is_nan() { 0.7 } else { *split };
+            let c0 = c0.clamp(1e-4, 1.0 - 1e-6);
+            let (bound, probed) = lanes::bound_2d(&dx, &dy, &mover, c0, &tk, live, shrink);
+            live &= lanes::keep(&bound, &tk, shrink);
+            if live != 0 {
+                *split = probed[live.trailing_zeros() as usize];
+            }
+            while live != 0 {
+                let j = live.trailing_zeros() as usize;
+                live &= live - 1;
+                if reaches_by(r, pos[j], tk[j], split) {
+                    return Some(Hit {
+                        id: b.id,
+                        k: (k0 + j) as u32,
+                        point: pos[j],
+                    });
+                }
+            }
         }
+        k0 += n;
     }
     None
 }
 
-/// One robot's search: its hit if it beats the best so far, given its split hint.
-type Search<'a> = dyn Fn(&LineBound, Option<Hit>, &mut f32) -> Option<Hit> + 'a;
+/// The speed cap of `time_2d_lower_bound` for robot `r` (the same expression).
+#[inline]
+fn lower_bound_speed(r: &super::frame::SweepRobot) -> f32 {
+    let (v0, vmax) = (r.vel, r.vmax);
+    let v_big = (v0.x * v0.x).max(v0.y * v0.y);
+    if v_big > 0.0 {
+        (vmax * vmax + v_big).max(v0.norm_squared()).sqrt()
+    } else {
+        vmax
+    }
+}
 
 /// The team's first interceptor (earliest step, then lowest id) by branch and bound.
 ///
@@ -197,6 +327,7 @@ type Search<'a> = dyn Fn(&LineBound, Option<Hit>, &mut f32) -> Option<Hit> + 'a;
 /// Two rounds: the path's samples, then (only when no robot reaches any of them) the ball at
 /// rest. A rest hit of a robot that misses every sample has T > (n − 1)·Δt, so k ≥ n: it loses
 /// to any sample hit, and its exact time is only worth computing when there is none.
+#[inline(always)]
 fn first_of_team(
     frame: &Frame,
     path: &Path,
@@ -214,27 +345,31 @@ fn first_of_team(
         .chain((0..team.len()).filter(|&i| Some(i) != first));
     let mut best: Option<Hit> = None;
     let mut winner = None;
-    let mut visit = |best: &mut Option<Hit>, search: &Search| {
+    // The rounds in a loop rather than a closure: so that the searches are inlined (and
+    // compiled for the CPU of `direction_avx2`).
+    for rest in [false, true] {
+        if rest && !(best.is_none() && path.last_at_rest && path.reach[path.n - 1]) {
+            break;
+        }
         for i in order.clone() {
             let b = &team[i];
-            if let Some(h) = *best {
+            if let Some(h) = best {
                 // Sorted by (k_min, id): this robot and every later one lose (the hint, out
                 // of order, comes first, before there is a best).
                 if (b.k_min, b.id) > (h.k, h.id) {
                     break;
                 }
             }
-            if let Some(h) = search(b, *best, &mut splits[b.robot]) {
-                *best = Some(h);
+            let hit = if rest {
+                search_rest(frame, path, b, best)
+            } else {
+                search_samples(frame, path, b, best, &mut splits[b.robot])
+            };
+            if let Some(h) = hit {
+                best = Some(h);
                 winner = Some(i);
             }
         }
-    };
-    visit(&mut best, &|b, best, split| {
-        search_samples(frame, path, b, best, split)
-    });
-    if best.is_none() && path.last_at_rest && path.reach[path.n - 1] {
-        visit(&mut best, &|b, best, _| search_rest(frame, path, b, best));
     }
     *hint = winner;
     best
@@ -242,7 +377,7 @@ fn first_of_team(
 
 /// The first sample robot `b` reaches if it beats `best` (earlier step, or the same step and
 /// a lower id); `None` when it provably does not.
-#[inline]
+#[inline(always)]
 fn search_samples(
     frame: &Frame,
     path: &Path,

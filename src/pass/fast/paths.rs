@@ -161,6 +161,22 @@ impl Path<'_> {
     }
 }
 
+impl Path<'_> {
+    /// Where samples k0..k0 + len all roll on a table: (start, direction, distances of those
+    /// samples), with P_k = start + direction · distance exactly as [`Path::pos`] computes it.
+    #[inline]
+    pub fn rolling(&self, k0: usize, len: usize) -> Option<(Vec2, Vec2, &[f32])> {
+        match &self.source {
+            Source::Table {
+                ball, first, dist, ..
+            } if k0 >= *first && k0 + len <= dist.len() => {
+                Some((ball.roll.start_pos(), ball.roll.dir(), &dist[k0..k0 + len]))
+            }
+            _ => None,
+        }
+    }
+}
+
 /// Buffers for actions that fall back to [`Frame::sample`].
 #[derive(Default)]
 pub struct Fallback {

@@ -1,0 +1,196 @@
+//! The fast path's per-step lower bounds, [`LANES`] steps at a time.
+//!
+//! Plain loops over fixed-size arrays, branch-free (both sides of every case computed, then
+//! selected), so that the compiler turns them into vector instructions. They only *screen*:
+//! a step they reject provably fails (each bound is the same formula as its scalar twin,
+//! shrunk by far more than the rounding of either), and every step they keep goes through the
+//! exact test. So how the compiler vectorizes them, or rounds inside, cannot change an answer.
+
+/// Steps per batch.
+pub const LANES: usize = 8;
+
+/// One value per lane.
+pub type Lanes = [f32; LANES];
+
+/// [`crate::physics::time_1d`], lane by lane, without branches: the same cases (mirror so the
+/// target lies ahead; moving away or too fast to stop: brake, then rest to rest; otherwise
+/// accelerate, cruise, brake), each computed for every lane and then selected.
+#[inline(always)]
+pub fn time_1d(dx: &Lanes, v0: &Lanes, vmax: &Lanes, amax: &Lanes) -> Lanes {
+    let mut out = [0.0; LANES];
+    for i in 0..LANES {
+        let (a, vm) = (amax[i], vmax[i]);
+        let neg = dx[i] < 0.0;
+        let d = if neg { -dx[i] } else { dx[i] };
+        let u = if neg { -v0[i] } else { v0[i] };
+        let brake = u * u / (2.0 * a);
+        let back = (u < 0.0) | (brake > d);
+        let rest = (d - 1f32.copysign(u) * brake).abs();
+        let (d, u0) = if back { (rest, 0.0) } else { (d, u) };
+        // time_forward(d, u0, vm, a): triangle or trapezoid.
+        let peak2 = a * d + 0.5 * u0 * u0;
+        let triangle = (2.0 * peak2.sqrt() - u0) / a;
+        let cruise = d - ((vm * vm - u0 * u0).abs() + vm * vm) / (2.0 * a);
+        let trapezoid = ((vm - u0).abs() + vm) / a + cruise.max(0.0) / vm;
+        let forward = if peak2 <= vm * vm {
+            triangle
+        } else {
+            trapezoid
+        };
+        out[i] = if back { u.abs() / a + forward } else { forward };
+    }
+    out
+}
+
+/// Every lane set to `x`.
+#[inline(always)]
+pub fn splat(x: f32) -> Lanes {
+    [x; LANES]
+}
+
+/// The lanes whose bound `t`, shrunk like the fast path's other bounds, does not exceed `tk`
+/// (bit i = lane i); a NaN bound keeps its lane.
+#[inline(always)]
+pub fn keep(t: &Lanes, tk: &Lanes, shrink: impl Fn(f32) -> f32) -> u32 {
+    let mut mask = 0;
+    for i in 0..LANES {
+        // Written so that NaN keeps its lane.
+        let rejected = shrink(t[i]) > tk[i];
+        mask |= (!rejected as u32) << i;
+    }
+    mask
+}
+
+/// A robot, as the 2D bound of [`bound_2d`] sees it.
+pub struct Mover {
+    pub vel: (f32, f32),
+    pub vmax: f32,
+    pub amax: f32,
+    /// The speed cap of [`crate::physics::time_2d_lower_bound`].
+    pub v_bound: f32,
+}
+
+/// Split probes per lane in [`bound_2d`].
+const PROBES: usize = 3;
+
+/// The smaller of `a` and `b` (either when one is NaN), as one vector instruction.
+#[inline(always)]
+pub fn min(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
+
+/// The larger of `a` and `b` (either when one is NaN), as one vector instruction.
+#[inline(always)]
+pub fn max(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+/// A lower bound on `time_2d` to the targets at offsets (dx, dy) from the robot, lane by
+/// lane, for the lanes in `live` (the others are not computed to any purpose): the larger of
+/// [`crate::physics::time_2d_lower_bound`] (1D times along and across the line to the
+/// target) and the split bound of [`crate::physics::time_2d_exceeds`] with [`PROBES`] probes
+/// from the split `c0` (cos α), lane by lane (see there why it is valid: the lower of the two
+/// axes' envelopes at a probe bounds every split beyond it, and a bracket of two probes
+/// every split between). Stops early once every lane in `live` exceeds `tk`. Returns the
+/// bounds and the last split probed in each lane.
+#[inline(always)]
+pub fn bound_2d(
+    dx: &Lanes,
+    dy: &Lanes,
+    m: &Mover,
+    c0: f32,
+    tk: &Lanes,
+    live: u32,
+    shrink: impl Fn(f32) -> f32 + Copy,
+) -> (Lanes, Lanes) {
+    let (vx, vy) = m.vel;
+    let mut dist = [0.0; LANES];
+    let mut v_along = [0.0; LANES];
+    let mut v_across = [0.0; LANES];
+    let speed = (vx * vx + vy * vy).sqrt();
+    for i in 0..LANES {
+        let n = (dx[i] * dx[i] + dy[i] * dy[i]).sqrt();
+        let on = n > 0.0;
+        // Where n = 0 so are dx and dy (or they are too small to matter: the bound only
+        // weakens), so dividing by 1 instead gives u = 0 without a branch.
+        let q = if on { n } else { 1.0 };
+        let (ux, uy) = (dx[i] / q, dy[i] / q);
+        dist[i] = n;
+        v_along[i] = vx * ux + vy * uy;
+        let across = ux * vy - uy * vx;
+        v_across[i] = if on { across } else { speed };
+    }
+    let (vb, a) = (splat(m.v_bound), splat(m.amax));
+    let along = time_1d(&dist, &v_along, &vb, &a);
+    let across = time_1d(&splat(0.0), &v_across, &vb, &a);
+    let mut out = [0.0; LANES];
+    for i in 0..LANES {
+        out[i] = max(along[i], across[i]);
+    }
+    // The split bound, bracketed lane by lane: at c = 0 the x axis has no share, at c = 1
+    // the y axis has none.
+    let mut c = splat(c0);
+    let mut s = splat((1.0 - c0 * c0).max(0.0).sqrt());
+    let (mut c_lo, mut x_lo, mut y_lo) = (splat(0.0), splat(f32::INFINITY), splat(0.0));
+    let (mut c_hi, mut x_hi, mut y_hi) = (splat(1.0), splat(0.0), splat(f32::INFINITY));
+    for _ in 0..PROBES {
+        if keep(&out, tk, shrink) & live == 0 {
+            break;
+        }
+        let x = axis_floor(dx, vx, m.vmax, m.amax, &c);
+        let y = axis_floor(dy, vy, m.vmax, m.amax, &s);
+        // Simple select loops (rather than one loop with many), which vectorize.
+        for i in 0..LANES {
+            let lo = x[i] >= y[i];
+            c_lo[i] = if lo { c[i] } else { c_lo[i] };
+            x_lo[i] = if lo { x[i] } else { x_lo[i] };
+            y_lo[i] = if lo { y[i] } else { y_lo[i] };
+        }
+        for i in 0..LANES {
+            let lo = x[i] >= y[i];
+            c_hi[i] = if lo { c_hi[i] } else { c[i] };
+            x_hi[i] = if lo { x_hi[i] } else { x[i] };
+            y_hi[i] = if lo { y_hi[i] } else { y[i] };
+        }
+        for i in 0..LANES {
+            let floor = min(min(x_lo[i], y_hi[i]), max(x_hi[i], y_lo[i]));
+            out[i] = max(out[i], floor);
+        }
+        // The next probe: as if each time were inversely proportional to its share, else
+        // the bracket's middle.
+        for i in 0..LANES {
+            let (kx, ky) = (x[i] * c[i], y[i] * s[i]);
+            let norm = (kx * kx + ky * ky).sqrt();
+            let (nc, ns) = (kx / norm, ky / norm);
+            let mid = 0.5 * (c_lo[i] + c_hi[i]);
+            let s_mid = max(1.0 - mid * mid, 0.0).sqrt();
+            let inside = (nc > c_lo[i]) & (nc < c_hi[i]);
+            c[i] = if inside { nc } else { mid };
+            s[i] = if inside { ns } else { s_mid };
+        }
+    }
+    (out, c)
+}
+
+/// The lowest time of one axis at any share up to `k` (lane by lane; see
+/// `physics::bangbang::axis_probe`): its time at `k`, or the braking point's 2d/u where a
+/// window may lie below `k` (taken 1e-3 early, relative, against rounding).
+#[inline(always)]
+fn axis_floor(dx: &Lanes, v0: f32, vmax: f32, amax: f32, k: &Lanes) -> Lanes {
+    let mut vk = [0.0; LANES];
+    let mut ak = [0.0; LANES];
+    for i in 0..LANES {
+        vk[i] = vmax * k[i];
+        ak[i] = amax * k[i];
+    }
+    let t = time_1d(dx, &splat(v0), &vk, &ak);
+    let mut out = [0.0; LANES];
+    for i in 0..LANES {
+        let d = dx[i].abs();
+        let u = if dx[i] < 0.0 { -v0 } else { v0 };
+        let window = (u > 0.0) & (d * amax > u * vmax) & (k[i] * (2.0 * amax * d) >= u * u * 0.999);
+        let brake = 2.0 * d / u;
+        out[i] = if window { min(t[i], brake) } else { t[i] };
+    }
+    out
+}
