@@ -262,23 +262,28 @@ fn scan(
         live &= lanes::keep(&lanes::time_1d(&x, &v, &vcap, &a), &tk, shrink);
         if live != 0 {
             let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
-            let mut pos = [Vec2::zeros(); LANES];
+            // Positions as two arrays (x, y), which the bounds read lane by lane.
+            let (mut px, mut py) = ([0.0; LANES], [0.0; LANES]);
             match path.rolling(k0, LANES) {
                 Some((start, dir, dist)) if n == LANES => {
                     // `Path::pos`'s own expression, lane by lane.
                     for j in 0..LANES {
-                        pos[j] = Vec2::new(start.x + dir.x * dist[j], start.y + dir.y * dist[j]);
-                        (dx[j], dy[j]) = (pos[j].x - r.pos.x, pos[j].y - r.pos.y);
+                        px[j] = start.x + dir.x * dist[j];
+                        py[j] = start.y + dir.y * dist[j];
                     }
                 }
                 _ => {
                     for j in 0..n {
                         if live & (1 << j) != 0 {
-                            pos[j] = path.pos(k0 + j);
-                            (dx[j], dy[j]) = (pos[j].x - r.pos.x, pos[j].y - r.pos.y);
+                            let p = path.pos(k0 + j);
+                            (px[j], py[j]) = (p.x, p.y);
                         }
                     }
                 }
+            }
+            for j in 0..LANES {
+                dx[j] = px[j] - r.pos.x;
+                dy[j] = py[j] - r.pos.y;
             }
             // The split hint, else a middling split (any is valid).
             let c0 = if split.is_nan() { 0.7 } else { *split };
@@ -291,11 +296,12 @@ fn scan(
             while live != 0 {
                 let j = live.trailing_zeros() as usize;
                 live &= live - 1;
-                if reaches_by(r, pos[j], tk[j], split) {
+                let p = Vec2::new(px[j], py[j]);
+                if reaches_by(r, p, tk[j], split) {
                     return Some(Hit {
                         id: b.id,
                         k: (k0 + j) as u32,
-                        point: pos[j],
+                        point: p,
                     });
                 }
             }

@@ -110,15 +110,15 @@ pub fn bound_2d(
     let speed = (vx * vx + vy * vy).sqrt();
     for i in 0..LANES {
         let n = (dx[i] * dx[i] + dy[i] * dy[i]).sqrt();
-        let on = n > 0.0;
-        // Where n = 0 so are dx and dy (or they are too small to matter: the bound only
-        // weakens), so dividing by 1 instead gives u = 0 without a branch.
-        let q = if on { n } else { 1.0 };
+        // Where n = 0 so are dx and dy: dividing by the least normal number instead gives
+        // u = 0 without a branch (and |u| < 1 for a subnormal n, which only shrinks both
+        // speeds, and so the bound).
+        let q = max(n, f32::MIN_POSITIVE);
         let (ux, uy) = (dx[i] / q, dy[i] / q);
         dist[i] = n;
         v_along[i] = vx * ux + vy * uy;
         let across = ux * vy - uy * vx;
-        v_across[i] = if on { across } else { speed };
+        v_across[i] = if n > 0.0 { across } else { speed };
     }
     let (vb, a) = (splat(m.v_bound), splat(m.amax));
     let along = time_1d(&dist, &v_along, &vb, &a);
