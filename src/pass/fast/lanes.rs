@@ -175,11 +175,17 @@ pub fn bound_2d(
 /// The lowest time of one axis at any share up to `k` (lane by lane; see
 /// `physics::bangbang::axis_probe`): its time at `k`, or the braking point's 2d/u where a
 /// window may lie below `k` (taken 1e-3 early, relative, against rounding).
+///
+/// Shares are taken at least 1e-6: a share that rounded to 0 would give 0/0 (a NaN that the
+/// bracket's min and max would silently drop), and a larger share only lowers the envelope
+/// (it covers more shares), so the bound stays valid.
 #[inline(always)]
 fn axis_floor(dx: &Lanes, v0: f32, vmax: f32, amax: f32, k: &Lanes) -> Lanes {
+    let mut k = *k;
     let mut vk = [0.0; LANES];
     let mut ak = [0.0; LANES];
     for i in 0..LANES {
+        k[i] = max(k[i], 1e-6);
         vk[i] = vmax * k[i];
         ak[i] = amax * k[i];
     }
@@ -193,4 +199,83 @@ fn axis_floor(dx: &Lanes, v0: f32, vmax: f32, amax: f32, k: &Lanes) -> Lanes {
         out[i] = if window { min(t[i], brake) } else { t[i] };
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Vec2;
+    use crate::physics::{time_1d as time_1d_scalar, time_2d};
+
+    fn uniform(seed: u32) -> impl FnMut(f32, f32) -> f32 {
+        let mut s = seed;
+        move |lo, hi| {
+            s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            lo + (hi - lo) * (s >> 8) as f32 / (1u32 << 24) as f32
+        }
+    }
+
+    fn shrink(t: f32) -> f32 {
+        t * (1.0 - 1e-4) - 1e-4
+    }
+
+    /// The lane formula is the scalar one (up to rounding).
+    #[test]
+    fn time_1d_lanes_match_scalar() {
+        let mut r = uniform(7);
+        for _ in 0..20_000 {
+            let dx: Lanes = std::array::from_fn(|_| r(-10.0, 10.0));
+            let v: Lanes = std::array::from_fn(|_| r(-5.0, 5.0));
+            let t = time_1d(&dx, &v, &splat(3.0), &splat(4.5));
+            for i in 0..LANES {
+                let s = time_1d_scalar(dx[i], v[i], 3.0, 4.5);
+                assert!(
+                    (t[i] - s).abs() <= 1e-5 * s.max(1.0),
+                    "{} {} {s}",
+                    dx[i],
+                    v[i]
+                );
+            }
+        }
+    }
+
+    /// The 2D bound never exceeds `time_2d` (once shrunk), whatever the split it starts
+    /// from, for moving robots, targets on an axis and robots idle on one axis.
+    #[test]
+    fn bound_2d_is_a_lower_bound() {
+        let mut r = uniform(11);
+        for case in 0..20_000 {
+            let v = match case % 4 {
+                0 => Vec2::zeros(),
+                1 => Vec2::new(0.0, r(-4.0, 4.0)),
+                _ => Vec2::new(r(-4.0, 4.0), r(-4.0, 4.0)),
+            };
+            let dx: Lanes = std::array::from_fn(|i| if i == 0 { 0.0 } else { r(-12.0, 12.0) });
+            let dy: Lanes = std::array::from_fn(|i| if i == 1 { 0.0 } else { r(-9.0, 9.0) });
+            let m = Mover {
+                vel: (v.x, v.y),
+                vmax: 3.0,
+                amax: 4.5,
+                v_bound: (9.0 + v.x.powi(2).max(v.y.powi(2)))
+                    .max(v.norm_squared())
+                    .sqrt(),
+            };
+            let c0 = r(1e-4, 1.0 - 1e-6);
+            let t: Lanes = std::array::from_fn(|i| {
+                time_2d(Vec2::zeros(), v, Vec2::new(dx[i], dy[i]), 3.0, 4.5)
+            });
+            let goal: Lanes = std::array::from_fn(|i| t[i] * r(0.5, 1.0));
+            let (bound, _) = bound_2d(&dx, &dy, &m, c0, &goal, 0xff, shrink);
+            for i in 0..LANES {
+                assert!(
+                    !(shrink(bound[i]) > t[i]),
+                    "v {v:?} d {} {} t {} bound {}",
+                    dx[i],
+                    dy[i],
+                    t[i],
+                    bound[i]
+                );
+            }
+        }
+    }
 }
