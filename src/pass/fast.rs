@@ -23,10 +23,12 @@ use super::frame::{Frame, Hit, Outcome};
 use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
-use crate::physics::{time_1d, time_2d, time_2d_at_most, time_2d_lower_bound};
+use crate::physics::{time_1d, time_2d, time_2d_at_most, time_2d_exceeds, time_2d_lower_bound};
 use rayon::prelude::*;
 
+mod lanes;
 mod paths;
+use lanes::LANES;
 use paths::{ALONG_PAD, Fallback, Path, PathTables};
 
 /// Relative and absolute slack (s) taken off every lower bound before it may reject.
@@ -58,24 +60,83 @@ pub fn outcomes(frame: &Frame, actions: &[Action], speeds: usize) -> Vec<Outcome
     let mut out = vec![Outcome::default(); actions.len()];
     let speeds = speeds.max(1);
     let paths = PathTables::new(frame, actions);
+    #[cfg(target_arch = "x86_64")]
+    let avx2 = std::is_x86_feature_detected!("avx2");
     out.par_chunks_mut(speeds)
         .zip(actions.par_chunks(speeds))
         .enumerate()
         .for_each_init(
-            || (Fallback::default(), Vec::new(), Vec::new()),
-            |(fallback, ours, theirs), (chunk, (out, acts))| {
-                line_bounds(frame, acts[0].dir, ours, theirs);
-                let (mut hint_ours, mut hint_theirs) = (None, None);
-                for (j, (o, a)) in out.iter_mut().zip(acts).enumerate() {
-                    let path = paths.path(frame, chunk * speeds + j, a, fallback);
-                    *o = Outcome {
-                        ours: first_of_team(frame, &path, ours, &mut hint_ours),
-                        theirs: first_of_team(frame, &path, theirs, &mut hint_theirs),
-                    };
+            || -> Worker {
+                let splits = vec![f32::NAN; frame.robots.len()];
+                (Fallback::default(), Vec::new(), Vec::new(), splits)
+            },
+            |state, (chunk, (out, acts))| {
+                let first = chunk * speeds;
+                #[cfg(target_arch = "x86_64")]
+                if avx2 {
+                    // SAFETY: the CPU has AVX2 (checked above).
+                    unsafe { direction_avx2(frame, &paths, first, acts, out, state) };
+                    return;
                 }
+                direction_plain(frame, &paths, first, acts, out, state);
             },
         );
     out
+}
+
+/// What a worker keeps from direction to direction: the fallback sampling buffers, the line
+/// bounds of each team, and each robot's split hint (see `time_2d_exceeds`; hints only steer
+/// bounds, so which thread saw which robot last changes no answer).
+type Worker = (Fallback, Vec<LineBound>, Vec<LineBound>, Vec<f32>);
+
+/// The outcomes of one direction's actions (`acts`, the first at grid index `first`).
+#[inline(always)]
+fn direction(
+    frame: &Frame,
+    paths: &PathTables,
+    first: usize,
+    acts: &[Action],
+    out: &mut [Outcome],
+    (fallback, ours, theirs, splits): &mut Worker,
+) {
+    line_bounds(frame, acts[0].dir, ours, theirs);
+    let (mut hint_ours, mut hint_theirs) = (None, None);
+    for (j, (o, a)) in out.iter_mut().zip(acts).enumerate() {
+        let path = paths.path(frame, first + j, a, fallback);
+        *o = Outcome {
+            ours: first_of_team(frame, &path, ours, &mut hint_ours, splits),
+            theirs: first_of_team(frame, &path, theirs, &mut hint_theirs, splits),
+        };
+    }
+}
+
+/// [`direction`] for any x86-64 (or other) CPU.
+#[inline(never)]
+fn direction_plain(
+    frame: &Frame,
+    paths: &PathTables,
+    first: usize,
+    acts: &[Action],
+    out: &mut [Outcome],
+    worker: &mut Worker,
+) {
+    direction(frame, paths, first, acts, out, worker)
+}
+
+/// [`direction`] compiled for AVX2, so that the batch bounds ([`lanes`]) run 8 lanes wide.
+/// The exact test ([`reaches_by`]) stays out of line, compiled like the reference (and AVX2
+/// alone has no fused multiply-add, so even inlined code would round the same).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn direction_avx2(
+    frame: &Frame,
+    paths: &PathTables,
+    first: usize,
+    acts: &[Action],
+    out: &mut [Outcome],
+    worker: &mut Worker,
+) {
+    direction(frame, paths, first, acts, out, worker)
 }
 
 /// The line bounds of every robot for direction `u`, per team, sorted by (k_min, id).
@@ -114,11 +175,16 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 }
 
 /// Exactly `time_2d_lower_bound(..) <= tk && time_2d(..) <= tk` (the acceptance test of
-/// `physics::intercept`); the cheap lower bound settles most calls, physics' early-deciding
-/// twin of the α search the rest.
-#[inline]
-fn reaches_by(p0: Vec2, v: Vec2, p1: Vec2, vmax: f32, amax: f32, tk: f32) -> bool {
-    time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk && time_2d_at_most(p0, v, p1, vmax, amax, tk)
+/// `physics::intercept`). The split bound (`time_2d_exceeds`, warm from this robot's last
+/// call in `split`) settles most "no"s first; a "no" it proves is the reference's "no" too,
+/// so the order of the tests changes nothing. Physics' early-deciding twin of the α search
+/// settles the rest.
+#[inline(never)]
+fn reaches_by(r: &super::frame::SweepRobot, p1: Vec2, tk: f32, split: &mut f32) -> bool {
+    let (p0, v, vmax, amax) = (r.pos, r.vel, r.vmax, r.amax);
+    time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
+        && !time_2d_exceeds(p0, v, p1, vmax, amax, tk, split)
+        && time_2d_at_most(p0, v, p1, vmax, amax, tk)
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -139,8 +205,10 @@ fn rest_lower_bound(r: &super::frame::SweepRobot, p: Vec2, vcap: f32) -> f32 {
 /// Steps per block of the block bound.
 const BLOCK: usize = 16;
 
-/// The first accepted step of `robot` in `start..end`.
-#[inline]
+/// The first accepted step of `robot` in `start..end`, [`LANES`] steps at a time: the
+/// along-line bound screens every step of a batch, the 2D bound ([`lanes::bound_2d`]) the
+/// steps it keeps, and the exact test ([`reaches_by`]) the rest, in order.
+#[inline(always)]
 fn scan(
     frame: &Frame,
     path: &Path,
@@ -148,31 +216,111 @@ fn scan(
     r: &super::frame::SweepRobot,
     start: usize,
     end: usize,
+    split: &mut f32,
 ) -> Option<Hit> {
     // Where the robot would stop along the line if it braked now, relative to it.
     let stop = b.v_along * b.v_along.abs() / (2.0 * r.amax);
-    for k in start..end {
-        if !path.reach[k] {
-            continue;
+    let mover = lanes::Mover {
+        vel: (r.vel.x, r.vel.y),
+        vmax: r.vmax,
+        amax: r.amax,
+        v_bound: lower_bound_speed(r),
+    };
+    let mut k0 = start;
+    while k0 < end {
+        let n = (end - k0).min(LANES);
+        // Steps past `end` are padded with the last one and masked off.
+        let mut along = [0.0; LANES];
+        let mut reach = [false; LANES];
+        if n == LANES {
+            along.copy_from_slice(&path.along[k0..k0 + LANES]);
+            reach.copy_from_slice(&path.reach[k0..k0 + LANES]);
+        } else {
+            for j in 0..LANES {
+                along[j] = path.along[k0 + j.min(n - 1)];
+                reach[j] = j < n && path.reach[k0 + j];
+            }
         }
-        let tk = k as f32 * frame.dt;
-        // The along-line bound at the offset within ALONG_PAD of the table's that is nearest
-        // the stop point (time_1d grows away from it).
-        let x = path.along[k] - b.along;
-        let x = stop.max(x - ALONG_PAD).min(x + ALONG_PAD);
-        if shrink(time_1d(x, b.v_along, b.vcap, r.amax)) > tk {
-            continue;
+        let mut x = [0.0; LANES];
+        let mut tk = [0.0; LANES];
+        let mut live = 0u32;
+        for j in 0..LANES {
+            // The along-line bound at the offset within ALONG_PAD of the table's that is
+            // nearest the stop point (time_1d grows away from it).
+            let xj = along[j] - b.along;
+            x[j] = lanes::min(lanes::max(stop, xj - ALONG_PAD), xj + ALONG_PAD);
+            // Exactly `k as f32 * dt`: integers this small are exact in f32, and so is their
+            // sum (which vectorizes where the conversion of k0 + j would not).
+            tk[j] = (k0 as f32 + j as f32) * frame.dt;
+            live |= (reach[j] as u32) << j;
         }
-        let p = path.pos(k);
-        if reaches_by(r.pos, r.vel, p, r.vmax, r.amax, tk) {
-            return Some(Hit {
-                id: b.id,
-                k: k as u32,
-                point: p,
-            });
+        let (v, vcap, a) = (
+            lanes::splat(b.v_along),
+            lanes::splat(b.vcap),
+            lanes::splat(r.amax),
+        );
+        live &= lanes::keep(&lanes::time_1d(&x, &v, &vcap, &a), &tk, shrink);
+        if live != 0 {
+            let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
+            // Positions as two arrays (x, y), which the bounds read lane by lane.
+            let (mut px, mut py) = ([0.0; LANES], [0.0; LANES]);
+            match path.rolling(k0, LANES) {
+                Some((start, dir, dist)) if n == LANES => {
+                    // `Path::pos`'s own expression, lane by lane.
+                    for j in 0..LANES {
+                        px[j] = start.x + dir.x * dist[j];
+                        py[j] = start.y + dir.y * dist[j];
+                    }
+                }
+                _ => {
+                    for j in 0..n {
+                        if live & (1 << j) != 0 {
+                            let p = path.pos(k0 + j);
+                            (px[j], py[j]) = (p.x, p.y);
+                        }
+                    }
+                }
+            }
+            for j in 0..LANES {
+                dx[j] = px[j] - r.pos.x;
+                dy[j] = py[j] - r.pos.y;
+            }
+            // The split hint, else a middling split (any is valid).
+            let c0 = if split.is_nan() { 0.7 } else { *split };
+            let c0 = c0.clamp(1e-4, 1.0 - 1e-6);
+            let (bound, probed) = lanes::bound_2d(&dx, &dy, &mover, c0, &tk, live, shrink);
+            live &= lanes::keep(&bound, &tk, shrink);
+            if live != 0 {
+                *split = probed[live.trailing_zeros() as usize];
+            }
+            while live != 0 {
+                let j = live.trailing_zeros() as usize;
+                live &= live - 1;
+                let p = Vec2::new(px[j], py[j]);
+                if reaches_by(r, p, tk[j], split) {
+                    return Some(Hit {
+                        id: b.id,
+                        k: (k0 + j) as u32,
+                        point: p,
+                    });
+                }
+            }
         }
+        k0 += n;
     }
     None
+}
+
+/// The speed cap of `time_2d_lower_bound` for robot `r` (the same expression).
+#[inline]
+fn lower_bound_speed(r: &super::frame::SweepRobot) -> f32 {
+    let (v0, vmax) = (r.vel, r.vmax);
+    let v_big = (v0.x * v0.x).max(v0.y * v0.y);
+    if v_big > 0.0 {
+        (vmax * vmax + v_big).max(v0.norm_squared()).sqrt()
+    } else {
+        vmax
+    }
 }
 
 /// The team's first interceptor (earliest step, then lowest id) by branch and bound.
@@ -185,11 +333,13 @@ fn scan(
 /// Two rounds: the path's samples, then (only when no robot reaches any of them) the ball at
 /// rest. A rest hit of a robot that misses every sample has T > (n − 1)·Δt, so k ≥ n: it loses
 /// to any sample hit, and its exact time is only worth computing when there is none.
+#[inline(always)]
 fn first_of_team(
     frame: &Frame,
     path: &Path,
     team: &[LineBound],
     hint: &mut Option<usize>,
+    splits: &mut [f32],
 ) -> Option<Hit> {
     if path.n == 0 {
         *hint = None;
@@ -201,26 +351,31 @@ fn first_of_team(
         .chain((0..team.len()).filter(|&i| Some(i) != first));
     let mut best: Option<Hit> = None;
     let mut winner = None;
-    let mut visit = |best: &mut Option<Hit>,
-                     search: &dyn Fn(&LineBound, Option<Hit>) -> Option<Hit>| {
+    // The rounds in a loop rather than a closure: so that the searches are inlined (and
+    // compiled for the CPU of `direction_avx2`).
+    for rest in [false, true] {
+        if rest && !(best.is_none() && path.last_at_rest && path.reach[path.n - 1]) {
+            break;
+        }
         for i in order.clone() {
             let b = &team[i];
-            if let Some(h) = *best {
+            if let Some(h) = best {
                 // Sorted by (k_min, id): this robot and every later one lose (the hint, out
                 // of order, comes first, before there is a best).
                 if (b.k_min, b.id) > (h.k, h.id) {
                     break;
                 }
             }
-            if let Some(h) = search(b, *best) {
-                *best = Some(h);
+            let hit = if rest {
+                search_rest(frame, path, b, best)
+            } else {
+                search_samples(frame, path, b, best, &mut splits[b.robot])
+            };
+            if let Some(h) = hit {
+                best = Some(h);
                 winner = Some(i);
             }
         }
-    };
-    visit(&mut best, &|b, best| search_samples(frame, path, b, best));
-    if best.is_none() && path.last_at_rest && path.reach[path.n - 1] {
-        visit(&mut best, &|b, best| search_rest(frame, path, b, best));
     }
     *hint = winner;
     best
@@ -228,8 +383,14 @@ fn first_of_team(
 
 /// The first sample robot `b` reaches if it beats `best` (earlier step, or the same step and
 /// a lower id); `None` when it provably does not.
-#[inline]
-fn search_samples(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> Option<Hit> {
+#[inline(always)]
+fn search_samples(
+    frame: &Frame,
+    path: &Path,
+    b: &LineBound,
+    best: Option<Hit>,
+    split: &mut f32,
+) -> Option<Hit> {
     let along = path.along;
     let dt = frame.dt;
     // Steps at or beyond this cannot win; u64 avoids overflow at u32::MAX.
@@ -258,7 +419,7 @@ fn search_samples(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) 
         let x = x_stop.max(s_lo - ALONG_PAD).min(s_hi + ALONG_PAD);
         let t_last = (block_end - 1) as f32 * dt;
         if shrink(time_1d(x - b.along, b.v_along, b.vcap, r.amax)) <= t_last {
-            if let Some(h) = scan(frame, path, b, r, k, block_end) {
+            if let Some(h) = scan(frame, path, b, r, k, block_end, split) {
                 return Some(h);
             }
         }
