@@ -23,7 +23,9 @@ use super::frame::{Frame, Hit, Outcome};
 use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
-use crate::physics::{time_1d, time_2d, time_2d_at_most, time_2d_exceeds, time_2d_lower_bound};
+use crate::physics::{
+    lower_bound_speed, time_1d, time_2d, time_2d_at_most, time_2d_exceeds, time_2d_lower_bound,
+};
 use rayon::prelude::*;
 
 mod lanes;
@@ -224,7 +226,7 @@ fn scan(
         vel: (r.vel.x, r.vel.y),
         vmax: r.vmax,
         amax: r.amax,
-        v_bound: lower_bound_speed(r),
+        v_bound: lower_bound_speed(r.vel, r.vmax),
     };
     let mut k0 = start;
     while k0 < end {
@@ -309,18 +311,6 @@ fn scan(
         k0 += n;
     }
     None
-}
-
-/// The speed cap of `time_2d_lower_bound` for robot `r` (the same expression).
-#[inline]
-fn lower_bound_speed(r: &super::frame::SweepRobot) -> f32 {
-    let (v0, vmax) = (r.vel, r.vmax);
-    let v_big = (v0.x * v0.x).max(v0.y * v0.y);
-    if v_big > 0.0 {
-        (vmax * vmax + v_big).max(v0.norm_squared()).sqrt()
-    } else {
-        vmax
-    }
 }
 
 /// The team's first interceptor (earliest step, then lowest id) by branch and bound.

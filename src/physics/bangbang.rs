@@ -568,15 +568,23 @@ pub fn time_2d_lower_bound(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -
     } else {
         (0.0, v0.norm())
     };
-    let v_big = (v0.x * v0.x).max(v0.y * v0.y);
-    let v_bound = if v_big > 0.0 {
-        (vmax * vmax + v_big).max(v0.norm_squared()).sqrt()
-    } else {
-        vmax
-    };
+    let v_bound = lower_bound_speed(v0, vmax);
     let along = time_1d(dist, v_along, v_bound, amax);
     let across = time_1d(0.0, v_across, v_bound, amax);
     along.max(across) * (1.0 - 1e-5)
+}
+
+/// The speed cap v_bound of [`time_2d_lower_bound`] for a robot at `v0` with limit `vmax`
+/// (see there); shared with the fast path's batched copy of that bound, which must use the
+/// same value.
+#[inline]
+pub fn lower_bound_speed(v0: Vec2, vmax: f32) -> f32 {
+    let v_big = (v0.x * v0.x).max(v0.y * v0.y);
+    if v_big > 0.0 {
+        (vmax * vmax + v_big).max(v0.norm_squared()).sqrt()
+    } else {
+        vmax
+    }
 }
 
 /// Probes of the split search in [`time_2d_exceeds`]: enough to settle most clear "no"s from
