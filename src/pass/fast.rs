@@ -37,6 +37,10 @@ use paths::{ALONG_PAD, Fallback, Path, PathTables};
 const REL_SLACK: f32 = 1e-4;
 const ABS_SLACK: f32 = 1e-4;
 
+/// No sample lies further behind the kick point along the kick line than this (m): the ball
+/// only moves forward, from the kick point itself; this is rounding's share, doubled.
+const BEHIND: f32 = -2.0 * ALONG_PAD;
+
 #[inline]
 fn shrink(t: f32) -> f32 {
     t * (1.0 - REL_SLACK) - ABS_SLACK
@@ -154,8 +158,15 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
         let stop = v_perp * v_perp.abs() / (2.0 * r.amax);
         let x = stop.max(-perp - ALONG_PAD).min(-perp + ALONG_PAD);
         let t_perp = shrink(time_1d(x, v_perp, vcap, r.amax));
-        let k_min = if t_perp > 0.0 {
-            (t_perp / frame.dt).ceil().min(u32::MAX as f32) as u32
+        // Along the line, every sample lies ahead of the kick point (the ball only moves
+        // forward): a robot behind it must at least come back to it.
+        let (along, v_along) = (w.dot(&u), r.vel.dot(&u));
+        let stop_along = v_along * v_along.abs() / (2.0 * r.amax);
+        let x_along = stop_along.max(BEHIND - along);
+        let t_along = shrink(time_1d(x_along, v_along, vcap, r.amax));
+        let t_line = t_perp.max(t_along);
+        let k_min = if t_line > 0.0 {
+            (t_line / frame.dt).ceil().min(u32::MAX as f32) as u32
         } else {
             0
         };
@@ -163,8 +174,8 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
             robot: i,
             id: r.id,
             k_min,
-            along: w.dot(&u),
-            v_along: r.vel.dot(&u),
+            along,
+            v_along,
             vcap,
         };
         match r.team {
