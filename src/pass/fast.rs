@@ -191,13 +191,14 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 /// `physics::intercept`). The split bound (`time_2d_exceeds`, warm from this robot's last
 /// call in `split`) settles most "no"s first; a "no" it proves is the reference's "no" too,
 /// so the order of the tests changes nothing. Physics' early-deciding twin of the α search
-/// settles the rest.
+/// settles the rest. The lower-bound test comes last: the screens have already applied it
+/// (shrunk), so it almost never fails, and it is only needed where the search says yes.
 #[inline(never)]
 fn reaches_by(r: &super::frame::SweepRobot, p1: Vec2, tk: f32, split: &mut f32) -> bool {
     let (p0, v, vmax, amax) = (r.pos, r.vel, r.vmax, r.amax);
-    time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
-        && !time_2d_exceeds(p0, v, p1, vmax, amax, tk, split)
+    !time_2d_exceeds(p0, v, p1, vmax, amax, tk, split)
         && time_2d_at_most(p0, v, p1, vmax, amax, tk)
+        && time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -441,10 +442,13 @@ fn search_rest(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> 
     let r = &frame.robots[b.robot];
     let last_pos = path.pos(n - 1);
     // The k below is at least ceil(T/dt); it beats `bound` only if (bound − 1)·dt ≥ T, which
-    // the bound and then the decision twin settle before the exact time is needed.
+    // the bounds (the straight line, then the split probes) and then the decision twin settle
+    // before the exact time is needed.
     let hopeless = bound != u64::MAX && {
         let t_last = (bound - 1) as f32 * dt;
+        let mut split = f32::NAN;
         rest_lower_bound(r, last_pos, b.vcap) > t_last
+            || time_2d_exceeds(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last, &mut split)
             || !time_2d_at_most(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last)
     };
     if hopeless {
