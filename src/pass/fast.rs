@@ -63,11 +63,22 @@ struct LineBound {
 
 /// The outcome of every action, in grid order. `speeds` = actions per direction.
 pub fn outcomes(frame: &Frame, actions: &[Action], speeds: usize) -> Vec<Outcome> {
+    #[cfg(target_arch = "x86_64")]
+    let avx2 = std::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    let avx2 = false;
+    outcomes_on(frame, actions, speeds, avx2)
+}
+
+/// [`outcomes`], with the AVX2 code only where `avx2` is set (and the CPU has it).
+fn outcomes_on(frame: &Frame, actions: &[Action], speeds: usize, avx2: bool) -> Vec<Outcome> {
     let mut out = vec![Outcome::default(); actions.len()];
     let speeds = speeds.max(1);
     let paths = PathTables::new(frame, actions);
     #[cfg(target_arch = "x86_64")]
-    let avx2 = std::is_x86_feature_detected!("avx2");
+    let avx2 = avx2 && std::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = avx2;
     out.par_chunks_mut(speeds)
         .zip(actions.par_chunks(speeds))
         .enumerate()
@@ -97,7 +108,7 @@ type Worker = (Fallback, Vec<LineBound>, Vec<LineBound>, Vec<f32>);
 
 /// The outcomes of one direction's actions (`acts`, the first at grid index `first`).
 #[inline(always)]
-fn direction(
+fn direction<const AVX: bool>(
     frame: &Frame,
     paths: &PathTables,
     first: usize,
@@ -110,8 +121,8 @@ fn direction(
     for (j, (o, a)) in out.iter_mut().zip(acts).enumerate() {
         let path = paths.path(frame, first + j, a, fallback);
         *o = Outcome {
-            ours: first_of_team(frame, &path, ours, &mut hint_ours, splits),
-            theirs: first_of_team(frame, &path, theirs, &mut hint_theirs, splits),
+            ours: first_of_team::<AVX>(frame, &path, ours, &mut hint_ours, splits),
+            theirs: first_of_team::<AVX>(frame, &path, theirs, &mut hint_theirs, splits),
         };
     }
 }
@@ -126,7 +137,7 @@ fn direction_plain(
     out: &mut [Outcome],
     worker: &mut Worker,
 ) {
-    direction(frame, paths, first, acts, out, worker)
+    direction::<false>(frame, paths, first, acts, out, worker)
 }
 
 /// [`direction`] compiled for AVX2, so that the batch bounds ([`lanes`]) run 8 lanes wide.
@@ -142,7 +153,7 @@ fn direction_avx2(
     out: &mut [Outcome],
     worker: &mut Worker,
 ) {
-    direction(frame, paths, first, acts, out, worker)
+    direction::<true>(frame, paths, first, acts, out, worker)
 }
 
 /// The line bounds of every robot for direction `u`, per team, sorted by (k_min, id).
@@ -223,7 +234,7 @@ const BLOCK: usize = 16;
 /// along-line bound screens every step of a batch, the 2D bound ([`lanes::bound_2d`]) the
 /// steps it keeps, and the exact test ([`reaches_by`]) the rest, in order.
 #[inline(always)]
-fn scan(
+fn scan<const AVX: bool>(
     frame: &Frame,
     path: &Path,
     b: &LineBound,
@@ -273,7 +284,7 @@ fn scan(
             lanes::splat(b.vcap),
             lanes::splat(r.amax),
         );
-        live &= lanes::keep(&lanes::time_1d(&x, &v, &vcap, &a), &tk, shrink);
+        live &= lanes::keep::<AVX>(&lanes::time_1d(&x, &v, &vcap, &a), &tk, shrink);
         if live != 0 {
             let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
             // Positions as two arrays (x, y), which the bounds read lane by lane.
@@ -302,8 +313,8 @@ fn scan(
             // The split hint, else a middling split (any is valid).
             let c0 = if split.is_nan() { 0.7 } else { *split };
             let c0 = c0.clamp(1e-4, 1.0 - 1e-6);
-            let (bound, probed) = lanes::bound_2d(&dx, &dy, &mover, c0, &tk, live, shrink);
-            live &= lanes::keep(&bound, &tk, shrink);
+            let (bound, probed) = lanes::bound_2d::<AVX>(&dx, &dy, &mover, c0, &tk, live, shrink);
+            live &= lanes::keep::<AVX>(&bound, &tk, shrink);
             if live != 0 {
                 *split = probed[live.trailing_zeros() as usize];
             }
@@ -336,7 +347,7 @@ fn scan(
 /// rest. A rest hit of a robot that misses every sample has T > (n − 1)·Δt, so k ≥ n: it loses
 /// to any sample hit, and its exact time is only worth computing when there is none.
 #[inline(always)]
-fn first_of_team(
+fn first_of_team<const AVX: bool>(
     frame: &Frame,
     path: &Path,
     team: &[LineBound],
@@ -371,7 +382,7 @@ fn first_of_team(
             let hit = if rest {
                 search_rest(frame, path, b, best)
             } else {
-                search_samples(frame, path, b, best, &mut splits[b.robot])
+                search_samples::<AVX>(frame, path, b, best, &mut splits[b.robot])
             };
             if let Some(h) = hit {
                 best = Some(h);
@@ -386,7 +397,7 @@ fn first_of_team(
 /// The first sample robot `b` reaches if it beats `best` (earlier step, or the same step and
 /// a lower id); `None` when it provably does not.
 #[inline(always)]
-fn search_samples(
+fn search_samples<const AVX: bool>(
     frame: &Frame,
     path: &Path,
     b: &LineBound,
@@ -421,7 +432,7 @@ fn search_samples(
         let x = x_stop.max(s_lo - ALONG_PAD).min(s_hi + ALONG_PAD);
         let t_last = (block_end - 1) as f32 * dt;
         if shrink(time_1d(x - b.along, b.v_along, b.vcap, r.amax)) <= t_last {
-            if let Some(h) = scan(frame, path, b, r, k, block_end, split) {
+            if let Some(h) = scan::<AVX>(frame, path, b, r, k, block_end, split) {
                 return Some(h);
             }
         }
@@ -464,4 +475,42 @@ fn search_rest(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> 
         k,
         point: last_pos,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{Config, KickMode};
+    use crate::geometry::Field;
+    use crate::pass::{ActionGrid, Scene, reference};
+
+    /// The plain and the AVX2 code give the same outcomes, and so does the reference on a
+    /// reduced grid (the AVX2 one is what the other tests see on a machine that has it).
+    #[test]
+    fn plain_and_avx2_code_agree_with_the_reference() {
+        let config = Config::default();
+        let full = ActionGrid::from_config(&config);
+        let reduced = ActionGrid::new(
+            &[KickMode::Flat, KickMode::Chip],
+            16,
+            4,
+            config.kick.min_speed,
+            config.kick.flat_max_speed,
+            config.kick.chip_max_speed,
+        );
+        for seed in 1..=3 {
+            let scene = Scene::random(seed, Field::default());
+            let frame = Frame::new(&config, &scene.world, scene.leader, scene.goalie).unwrap();
+            let plain = outcomes_on(&frame, full.actions(), full.speeds as usize, false);
+            let avx2 = outcomes_on(&frame, full.actions(), full.speeds as usize, true);
+            assert_eq!(plain, avx2, "seed {seed}");
+            assert!(plain.iter().filter(|o| o.ours.is_some()).count() > 100);
+            let fast = outcomes_on(&frame, reduced.actions(), reduced.speeds as usize, false);
+            assert_eq!(
+                fast,
+                reference::outcomes(&frame, reduced.actions()),
+                "seed {seed}"
+            );
+        }
+    }
 }

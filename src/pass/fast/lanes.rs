@@ -50,12 +50,34 @@ pub fn splat(x: f32) -> Lanes {
 
 /// The lanes whose bound `t`, shrunk like the fast path's other bounds, does not exceed `tk`
 /// (bit i = lane i); a NaN bound keeps its lane.
+///
+/// With `AVX` the test is one vector compare and a sign-bit move: the compiler builds the mask
+/// bit by bit otherwise (≈ 50 instructions). `AVX` may only be true in code compiled for AVX
+/// (the fast path's `direction_avx2`), where the intrinsics inline.
 #[inline(always)]
-pub fn keep(t: &Lanes, tk: &Lanes, shrink: impl Fn(f32) -> f32) -> u32 {
+pub fn keep<const AVX: bool>(t: &Lanes, tk: &Lanes, shrink: impl Fn(f32) -> f32) -> u32 {
+    let mut shrunk = [0.0; LANES];
+    for i in 0..LANES {
+        shrunk[i] = shrink(t[i]);
+    }
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        use std::arch::x86_64::{_CMP_GT_OQ, _mm256_cmp_ps, _mm256_loadu_ps, _mm256_movemask_ps};
+        // SAFETY: `AVX` is only set where the CPU has AVX2 (see above); the loads read
+        // exactly the 8 lanes of the two arrays. "Greater, ordered" is false for NaN, as is
+        // the plain test below.
+        let rejected = unsafe {
+            _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(
+                _mm256_loadu_ps(shrunk.as_ptr()),
+                _mm256_loadu_ps(tk.as_ptr()),
+            ))
+        };
+        return !(rejected as u32) & ((1 << LANES) - 1);
+    }
     let mut mask = 0;
     for i in 0..LANES {
         // Written so that NaN keeps its lane.
-        let rejected = shrink(t[i]) > tk[i];
+        let rejected = shrunk[i] > tk[i];
         mask |= (!rejected as u32) << i;
     }
     mask
@@ -94,7 +116,7 @@ pub fn max(a: f32, b: f32) -> f32 {
 /// every split between). Stops early once every lane in `live` exceeds `tk`. Returns the
 /// bounds and the last split probed in each lane.
 #[inline(always)]
-pub fn bound_2d(
+pub fn bound_2d<const AVX: bool>(
     dx: &Lanes,
     dy: &Lanes,
     m: &Mover,
@@ -134,7 +156,7 @@ pub fn bound_2d(
     let (mut c_lo, mut x_lo, mut y_lo) = (splat(0.0), splat(f32::INFINITY), splat(0.0));
     let (mut c_hi, mut x_hi, mut y_hi) = (splat(1.0), splat(0.0), splat(f32::INFINITY));
     for _ in 0..PROBES {
-        if keep(&out, tk, shrink) & live == 0 {
+        if keep::<AVX>(&out, tk, shrink) & live == 0 {
             break;
         }
         let x = axis_floor(dx, vx, m.vmax, m.amax, &c);
@@ -265,7 +287,7 @@ mod tests {
                 time_2d(Vec2::zeros(), v, Vec2::new(dx[i], dy[i]), 3.0, 4.5)
             });
             let goal: Lanes = std::array::from_fn(|i| t[i] * r(0.5, 1.0));
-            let (bound, _) = bound_2d(&dx, &dy, &m, c0, &goal, 0xff, shrink);
+            let (bound, _) = bound_2d::<false>(&dx, &dy, &m, c0, &goal, 0xff, shrink);
             for i in 0..LANES {
                 assert!(
                     !(shrink(bound[i]) > t[i]),
