@@ -180,7 +180,7 @@ fn other_share(k: f32) -> f32 {
     return sqrt(max(1.0 - k * k, 0.0));
 }
 
-// `cross`: Illinois regula falsi for the sign change of g = Tx − Ty in (a, b), starting at c0;
+// `cross`: Anderson–Björck regula falsi for the sign change of g = Tx − Ty in (a, b), starting at c0;
 // returns the best max(Tx, Ty) seen, starting from `best_in` (only the time of Rust's `Best` is
 // needed). An infinite bracket end (Rust's ±∞) is `ga_inf` / `gb_inf`, its sign in ga / gb.
 fn cross(
@@ -224,21 +224,24 @@ fn cross(
         if abs(g) <= ALPHA_TOL || !(abs(g) <= F32_MAX) {
             return best;
         }
+        // Anderson–Björck: the end replaced twice in a row was set last time, so it is finite.
         if (g > 0.0) == (ga > 0.0) {
+            if last == 1 && !gb_inf {
+                let m = 1.0 - g / ga;
+                gb *= select(0.5, m, m > 0.0);
+            }
             a = c;
             ga = g;
             ga_inf = false;
-            if last == 1 && !gb_inf {
-                gb *= 0.5;
-            }
             last = 1;
         } else {
+            if last == -1 && !ga_inf {
+                let m = 1.0 - g / gb;
+                ga *= select(0.5, m, m > 0.0);
+            }
             b = c;
             gb = g;
             gb_inf = false;
-            if last == -1 && !ga_inf {
-                ga *= 0.5;
-            }
             last = -1;
         }
         if abs(b - a) < 1e-7 {
