@@ -94,13 +94,13 @@ const F32_MAX: f32 = 3.40282347e38;
 
 // ---------------------------------------------------------------- bang-bang (physics::bangbang)
 
-fn time_forward(d: f32, u: f32, vmax: f32, amax: f32) -> f32 {
+fn time_forward(d: f32, u: f32, vmax: f32, amax: f32, inv_a: f32) -> f32 {
     let peak2 = amax * d + 0.5 * u * u;
     if peak2 <= vmax * vmax {
-        return (2.0 * sqrt(peak2) - u) / amax;
+        return (2.0 * sqrt(peak2) - u) * inv_a;
     }
-    let cruise = d - (abs(vmax * vmax - u * u) + vmax * vmax) / (2.0 * amax);
-    return (abs(vmax - u) + vmax) / amax + max(cruise, 0.0) / vmax;
+    let cruise = d - (abs(vmax * vmax - u * u) + vmax * vmax) * (0.5 * inv_a);
+    return (abs(vmax - u) + vmax) * inv_a + max(cruise, 0.0) / vmax;
 }
 
 fn time_1d(dx: f32, v0: f32, vmax: f32, amax: f32) -> f32 {
@@ -110,14 +110,15 @@ fn time_1d(dx: f32, v0: f32, vmax: f32, amax: f32) -> f32 {
         d = -dx;
         u = -v0;
     }
-    let brake = u * u / (2.0 * amax);
+    let inv_a = 1.0 / amax;
+    let brake = u * u * (0.5 * inv_a);
     if u < 0.0 || brake > d {
         // u != 0 here, so sign() agrees with Rust's signum.
         let sgn = select(1.0, -1.0, u < 0.0);
         let rest = abs(d - sgn * brake);
-        return abs(u) / amax + time_forward(rest, 0.0, vmax, amax);
+        return abs(u) * inv_a + time_forward(rest, 0.0, vmax, amax, inv_a);
     }
-    return time_forward(d, u, vmax, amax);
+    return time_forward(d, u, vmax, amax, inv_a);
 }
 
 // `axis_window`: where one axis' time stops being monotone in its share k (x: c, y: s).

@@ -62,17 +62,18 @@ impl RobotLimits {
 
 /// Time to cover `d ≥ 0` starting at speed `u ≥ 0` towards the target, where braking at once
 /// would not overshoot (u²/2a ≤ d): accelerate (or decelerate when u > vmax), cruise, brake.
+/// `inv_a` = 1 / `amax`.
 ///
 /// Branch-light: the trapezoid formula with |vmax − u| covers both u ≤ vmax and u > vmax.
 #[inline(always)]
-fn time_forward(d: f32, u: f32, vmax: f32, amax: f32) -> f32 {
+fn time_forward(d: f32, u: f32, vmax: f32, amax: f32, inv_a: f32) -> f32 {
     let peak2 = amax * d + 0.5 * u * u;
     if peak2 <= vmax * vmax {
         // Triangle: accelerate to the peak speed, brake.
-        (2.0 * peak2.sqrt() - u) / amax
+        (2.0 * peak2.sqrt() - u) * inv_a
     } else {
-        let cruise = d - ((vmax * vmax - u * u).abs() + vmax * vmax) / (2.0 * amax);
-        ((vmax - u).abs() + vmax) / amax + cruise.max(0.0) / vmax
+        let cruise = d - ((vmax * vmax - u * u).abs() + vmax * vmax) * (0.5 * inv_a);
+        ((vmax - u).abs() + vmax) * inv_a + cruise.max(0.0) / vmax
     }
 }
 
@@ -81,18 +82,21 @@ fn time_forward(d: f32, u: f32, vmax: f32, amax: f32) -> f32 {
 ///
 /// Handles v0 > vmax (brake down first), moving away from the target, overshoot (brake, come
 /// back) and `dx = 0` with v0 ≠ 0. Closed form, no allocation: this is the inner loop of
-/// [`time_2d`].
+/// [`time_2d`]. One reciprocal of `amax` serves every division by it (at most one other
+/// division remains): the α search's steps depend on each other, so division latency is
+/// what it waits for.
 #[inline]
 pub fn time_1d(dx: f32, v0: f32, vmax: f32, amax: f32) -> f32 {
     // Mirror so that the target lies ahead (d ≥ 0).
     let (d, u) = if dx < 0.0 { (-dx, -v0) } else { (dx, v0) };
-    let brake = u * u / (2.0 * amax);
+    let inv_a = 1.0 / amax;
+    let brake = u * u * (0.5 * inv_a);
     if u < 0.0 || brake > d {
         // Moving away, or too fast to stop in time: brake to rest, then go rest to rest.
         let rest = (d - u.signum() * brake).abs();
-        u.abs() / amax + time_forward(rest, 0.0, vmax, amax)
+        u.abs() * inv_a + time_forward(rest, 0.0, vmax, amax, inv_a)
     } else {
-        time_forward(d, u, vmax, amax)
+        time_forward(d, u, vmax, amax, inv_a)
     }
 }
 

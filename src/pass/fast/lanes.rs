@@ -20,24 +20,29 @@ pub fn time_1d(dx: &Lanes, v0: &Lanes, vmax: &Lanes, amax: &Lanes) -> Lanes {
     let mut out = [0.0; LANES];
     for i in 0..LANES {
         let (a, vm) = (amax[i], vmax[i]);
+        let inv_a = 1.0 / a;
         let neg = dx[i] < 0.0;
         let d = if neg { -dx[i] } else { dx[i] };
         let u = if neg { -v0[i] } else { v0[i] };
-        let brake = u * u / (2.0 * a);
+        let brake = u * u * (0.5 * inv_a);
         let back = (u < 0.0) | (brake > d);
         let rest = (d - 1f32.copysign(u) * brake).abs();
         let (d, u0) = if back { (rest, 0.0) } else { (d, u) };
         // time_forward(d, u0, vm, a): triangle or trapezoid.
         let peak2 = a * d + 0.5 * u0 * u0;
-        let triangle = (2.0 * peak2.sqrt() - u0) / a;
-        let cruise = d - ((vm * vm - u0 * u0).abs() + vm * vm) / (2.0 * a);
-        let trapezoid = ((vm - u0).abs() + vm) / a + cruise.max(0.0) / vm;
+        let triangle = (2.0 * peak2.sqrt() - u0) * inv_a;
+        let cruise = d - ((vm * vm - u0 * u0).abs() + vm * vm) * (0.5 * inv_a);
+        let trapezoid = ((vm - u0).abs() + vm) * inv_a + cruise.max(0.0) / vm;
         let forward = if peak2 <= vm * vm {
             triangle
         } else {
             trapezoid
         };
-        out[i] = if back { u.abs() / a + forward } else { forward };
+        out[i] = if back {
+            u.abs() * inv_a + forward
+        } else {
+            forward
+        };
     }
     out
 }
