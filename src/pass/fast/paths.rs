@@ -253,12 +253,17 @@ impl PathTables {
 
     fn table(frame: &Frame, a: &Action, ball: &Ball, reach: f32) -> Table {
         let dt = frame.dt;
+        // Room for every sample up to rest (tables that stop once the ball must be out of the
+        // field are shorter): growing four vectors step by step cost more than filling them.
+        let len = ((ball.stop / dt).max(0.0) as usize)
+            .saturating_add(2)
+            .min(MAX_SAMPLES);
         let mut t = Table {
             first: usize::MAX,
-            dist: Vec::new(),
-            along: Vec::new(),
-            along_max: Vec::new(),
-            reach: Vec::new(),
+            dist: Vec::with_capacity(len),
+            along: Vec::with_capacity(len),
+            along_max: Vec::with_capacity(len),
+            reach: Vec::with_capacity(len),
             ends_at_rest: false,
         };
         let mut run_max = f32::NEG_INFINITY;
