@@ -173,8 +173,9 @@ pub fn angle_between(a: Vec2, b: Vec2) -> f32 {
 pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32) -> (f32, f32) {
     let mid = 0.5 * (posts[0] + posts[1]);
     let axis = mid - p;
-    let base = axis.y.atan2(axis.x);
-    let rel = |v: Vec2| wrap(v.y.atan2(v.x) - base);
+    // Angles measured from the axis p → goal centre, in its own frame: one atan2 each, and no
+    // wrapping (blockers and posts lie ahead of p).
+    let rel = |v: Vec2| (axis.x * v.y - axis.y * v.x).atan2(axis.dot(&v));
     let (a, b) = (rel(posts[0] - p), rel(posts[1] - p));
     let (lo, hi) = (a.min(b), a.max(b));
     let total = hi - lo;
@@ -182,7 +183,10 @@ pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32
         return (0.0, 0.0);
     }
     let goal_dist = axis.norm();
-    let mut covered: Vec<(f32, f32)> = Vec::new();
+    // The covered intervals, on the stack for a team's worth of blockers.
+    let mut stack = [(0.0f32, 0.0f32); 16];
+    let mut heap = Vec::new();
+    let mut n = 0;
     for &o in blockers {
         let d = o - p;
         let dist = d.norm();
@@ -197,13 +201,24 @@ pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32
         let c = rel(d);
         let (s, e) = ((c - half).max(lo), (c + half).min(hi));
         if s < e {
-            covered.push((s, e));
+            if n < stack.len() {
+                stack[n] = (s, e);
+            } else {
+                heap.push((s, e));
+            }
+            n += 1;
         }
     }
-    covered.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let covered = if n <= stack.len() {
+        &mut stack[..n]
+    } else {
+        heap.extend_from_slice(&stack);
+        &mut heap[..]
+    };
+    covered.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
     let mut blocked = 0.0;
     let mut cur: Option<(f32, f32)> = None;
-    for (s, e) in covered {
+    for &(s, e) in covered.iter() {
         cur = match cur {
             Some((cs, ce)) if s <= ce => Some((cs, ce.max(e))),
             Some((cs, ce)) => {
@@ -217,11 +232,6 @@ pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32
         blocked += ce - cs;
     }
     ((total - blocked).max(0.0), total)
-}
-
-fn wrap(a: f32) -> f32 {
-    let t = std::f32::consts::TAU;
-    a - t * ((a + PI) / t).floor()
 }
 
 #[cfg(test)]
