@@ -140,8 +140,8 @@ pub fn bound_2d<const AVX: bool>(
         // Where n = 0 so are dx and dy: dividing by the least normal number instead gives
         // u = 0 without a branch (and |u| < 1 for a subnormal n, which only shrinks both
         // speeds, and so the bound).
-        let q = max(n, f32::MIN_POSITIVE);
-        let (ux, uy) = (dx[i] / q, dy[i] / q);
+        let inv = 1.0 / max(n, f32::MIN_POSITIVE);
+        let (ux, uy) = (dx[i] * inv, dy[i] * inv);
         dist[i] = n;
         v_along[i] = vx * ux + vy * uy;
         let across = ux * vy - uy * vx;
@@ -187,8 +187,8 @@ pub fn bound_2d<const AVX: bool>(
         // the bracket's middle.
         for i in 0..LANES {
             let (kx, ky) = (x[i] * c[i], y[i] * s[i]);
-            let norm = (kx * kx + ky * ky).sqrt();
-            let (nc, ns) = (kx / norm, ky / norm);
+            let inv_norm = 1.0 / (kx * kx + ky * ky).sqrt();
+            let (nc, ns) = (kx * inv_norm, ky * inv_norm);
             let mid = 0.5 * (c_lo[i] + c_hi[i]);
             let s_mid = max(1.0 - mid * mid, 0.0).sqrt();
             let inside = (nc > c_lo[i]) & (nc < c_hi[i]);
