@@ -24,7 +24,7 @@ use crate::geometry::Vec2;
 use crate::physics::intercept::MAX_SAMPLES;
 use crate::physics::{BallSample, ChipBall, StraightBall};
 use rayon::prelude::*;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// How far (m) a sample may lie from `origin + u · along` (the table's distance on the kick
 /// line `u`): rounding of the direction, the hop points and the sums is about 1e-5 m at most.
@@ -228,7 +228,8 @@ impl PathTables {
             .par_iter()
             .map(|a| ball_of(frame, a).key(a))
             .collect();
-        let mut number: HashMap<Key, u32> = HashMap::new();
+        // A fast hasher: the keys are our own floats' bits, and this loop is serial.
+        let mut number: FxHashMap<Key, u32> = FxHashMap::default();
         let mut makers = Vec::new();
         for (i, key) in keys.iter().enumerate() {
             let idx = *number.entry(*key).or_insert_with(|| {
