@@ -428,15 +428,10 @@ struct Straight {
     t_roll: f32,
 }
 
-// `StraightBall::with_switch_speed`.
-fn straight_new(p0: vec2<f32>, v0: vec2<f32>, switch_speed: f32) -> Straight {
+// `StraightBall::along`: direction and speed given apart (every kick is built this way).
+fn straight_along(p0: vec2<f32>, dir: vec2<f32>, speed: f32, switch_speed: f32) -> Straight {
     let p = frame.p;
-    let speed = sqrt(v0.x * v0.x + v0.y * v0.y);
     let stop = p.stop_speed;
-    var dir = vec2<f32>(1.0, 0.0);
-    if speed > 0.0 {
-        dir = vec2<f32>(v0.x / speed, v0.y / speed);
-    }
     var v0s = stop;
     if speed > stop {
         v0s = speed;
@@ -485,11 +480,9 @@ fn ball_of(a: Action) {
     b_n_hops = 0u;
     b_roll_t = 0.0;
     if a.mode == 0u {
-        // StraightBall::kicked(origin, dir * speed).
+        // StraightBall::along(origin, dir, speed, k_switch · speed).
         b_chip = false;
-        let v0 = vec2<f32>(a.dir.x * a.speed, a.dir.y * a.speed);
-        let speed = sqrt(v0.x * v0.x + v0.y * v0.y);
-        b_roll = straight_new(p.origin, v0, p.k_switch * speed);
+        b_roll = straight_along(p.origin, a.dir, a.speed, p.k_switch * a.speed);
         b_stop_time = straight_stop_time(b_roll);
         return;
     }
@@ -520,7 +513,7 @@ fn ball_of(a: Action) {
     }
     b_n_hops = n;
     b_roll_t = t;
-    b_roll = straight_new(pos, vec2<f32>(a.dir.x * vxy, a.dir.y * vxy), vxy);
+    b_roll = straight_along(pos, a.dir, vxy, vxy);
     b_stop_time = b_roll_t + straight_stop_time(b_roll);
 }
 

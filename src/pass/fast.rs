@@ -10,6 +10,8 @@
 //!    with those limits that ends at rest, and `time_1d` with (V, amax) is a lower bound.
 //!    - across the line: every sample lies on the line, so T ≥ T⊥ = time_1d(−n·(p−O), n·v0) for
 //!      all steps: no step below k⊥ = ceil(T⊥/Δt) can be accepted, and neither can the rest point.
+//!      The ball only moves forward from O, so a robot behind O must also come back to it:
+//!      k⊥ uses the larger of the two bounds.
 //!    - along the line: T ≥ time_1d(s_k − u·(p−O), u·v0) for the sample at distance s_k.
 //! 3. Per team, robots are visited in order of (k⊥, id); a robot is searched only over steps that
 //!    could still beat the best (step, id) found so far, and the visit stops at the first robot

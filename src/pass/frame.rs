@@ -141,10 +141,12 @@ impl Frame {
     /// The ball of `action` kicked from the origin.
     pub fn ball_of(&self, action: &Action) -> KickedBall {
         match action.mode {
-            KickMode::Flat => KickedBall::Flat(StraightBall::kicked(
+            KickMode::Flat => KickedBall::Flat(StraightBall::along(
                 &self.ball,
                 self.origin,
-                action.dir * action.speed,
+                action.dir,
+                action.speed,
+                self.ball.k_switch * action.speed,
             )),
             KickMode::Chip => KickedBall::Chip(ChipBall::kicked(
                 &self.ball,

@@ -201,12 +201,21 @@ impl StraightBall {
     /// The tracker uses this for a ball seen already rolling: `switch_speed = |v0|`.
     pub fn with_switch_speed(params: &BallParams, p0: Vec2, v0: Vec2, switch_speed: f32) -> Self {
         let speed = v0.norm();
-        let stop = params.stop_speed;
         let dir = if speed > 0.0 {
             v0 / speed
         } else {
             Vec2::new(1.0, 0.0)
         };
+        Self::along(params, p0, dir, speed, switch_speed)
+    }
+
+    /// A ball moving along the unit vector `dir` at `speed` that switches to rolling at
+    /// `switch_speed`: [`Self::with_switch_speed`] given direction and speed rather than
+    /// their product. Kicks are built this way, so that the distance travelled depends on the
+    /// kick speed alone, not on the rounding of |dir · speed| (the sweep shares one distance
+    /// table among all directions of a speed).
+    pub fn along(params: &BallParams, p0: Vec2, dir: Vec2, speed: f32, switch_speed: f32) -> Self {
+        let stop = params.stop_speed;
         // A ball slower than the stop speed is at rest: both phases collapse to zero length.
         let v0s = if speed > stop { speed } else { stop };
         let vs = switch_speed.clamp(stop, v0s);
@@ -382,7 +391,7 @@ impl ChipBall {
         }
         ball.roll_t = t;
         // Once on the ground the ball is already rolling: switch speed = its speed.
-        ball.roll = StraightBall::with_switch_speed(params, p, dir * vxy, vxy);
+        ball.roll = StraightBall::along(params, p, dir, vxy, vxy);
         ball
     }
 

@@ -70,7 +70,13 @@ struct Ball {
 fn ball_of(frame: &Frame, a: &Action) -> Ball {
     match a.mode {
         KickMode::Flat => {
-            let b = StraightBall::kicked(&frame.ball, frame.origin, a.dir * a.speed);
+            let b = StraightBall::along(
+                &frame.ball,
+                frame.origin,
+                a.dir,
+                a.speed,
+                frame.ball.k_switch * a.speed,
+            );
             Ball {
                 roll: b,
                 t0: 0.0,
@@ -351,5 +357,27 @@ impl PathTables {
             last_at_rest: fb.samples.last().is_some_and(|s| s.at_rest),
             source: Source::Samples(&fb.samples),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::geometry::Field;
+    use crate::pass::{ActionGrid, Scene};
+
+    /// Every direction of one (mode, speed) shares its table: kicks are built from direction
+    /// and speed apart (`StraightBall::along`), so their distances do not depend on how
+    /// |dir · speed| rounds.
+    #[test]
+    fn one_table_per_mode_and_speed() {
+        let config = Config::default();
+        let grid = ActionGrid::from_config(&config);
+        let scene = Scene::random(5, Field::default());
+        let frame = Frame::new(&config, &scene.world, scene.leader, scene.goalie).unwrap();
+        let tables = PathTables::new(&frame, grid.actions());
+        assert!(tables.usable);
+        assert_eq!(tables.tables.len(), 2 * grid.speeds as usize);
     }
 }
