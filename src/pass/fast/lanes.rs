@@ -137,7 +137,7 @@ pub fn bound_2d<const AVX: bool>(
     let speed = (vx * vx + vy * vy).sqrt();
     for i in 0..LANES {
         let n = (dx[i] * dx[i] + dy[i] * dy[i]).sqrt();
-        // Where n = 0 so are dx and dy: dividing by the least normal number instead gives
+        // Where n = 0 so are dx and dy: scaling by 1 / the least normal number instead gives
         // u = 0 without a branch (and |u| < 1 for a subnormal n, which only shrinks both
         // speeds, and so the bound).
         let inv = 1.0 / max(n, f32::MIN_POSITIVE);
