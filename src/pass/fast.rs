@@ -65,22 +65,18 @@ struct LineBound {
 
 /// The outcome of every action, in grid order. `speeds` = actions per direction.
 pub fn outcomes(frame: &Frame, actions: &[Action], speeds: usize) -> Vec<Outcome> {
-    #[cfg(target_arch = "x86_64")]
-    let avx2 = std::is_x86_feature_detected!("avx2");
-    #[cfg(not(target_arch = "x86_64"))]
-    let avx2 = false;
-    outcomes_on(frame, actions, speeds, avx2)
+    outcomes_on(frame, actions, speeds, true)
 }
 
-/// [`outcomes`], with the AVX2 code only where `avx2` is set (and the CPU has it).
-fn outcomes_on(frame: &Frame, actions: &[Action], speeds: usize, avx2: bool) -> Vec<Outcome> {
+/// [`outcomes`], with the AVX2 code where `allow_avx2` is set and the CPU has it.
+fn outcomes_on(frame: &Frame, actions: &[Action], speeds: usize, allow_avx2: bool) -> Vec<Outcome> {
     let mut out = vec![Outcome::default(); actions.len()];
     let speeds = speeds.max(1);
     let paths = PathTables::new(frame, actions);
     #[cfg(target_arch = "x86_64")]
-    let avx2 = avx2 && std::is_x86_feature_detected!("avx2");
+    let avx2 = allow_avx2 && std::is_x86_feature_detected!("avx2");
     #[cfg(not(target_arch = "x86_64"))]
-    let _ = avx2;
+    let _ = allow_avx2;
     out.par_chunks_mut(speeds)
         .zip(actions.par_chunks(speeds))
         .enumerate()
