@@ -75,7 +75,9 @@ const NONE: u32 = 0xffffffffu;
 const MAX_SAMPLES: u32 = 65536u;
 const MAX_HOPS: u32 = 8u;
 const ALPHA_TOL: f32 = 1e-4;
-const ALPHA_MAX_ITER: u32 = 40u;
+// Rust's ALPHA_FALSI_STEPS (regula falsi, then bisection of the bit patterns) and its bound.
+const ALPHA_FALSI_STEPS: u32 = 16u;
+const ALPHA_MAX_ITER: u32 = 48u;
 // 1 + 2e-6 in f32 arithmetic, as Rust's BRAKE_POINT_NUDGE.
 const BRAKE_POINT_NUDGE: f32 = 1.0f + 2e-6f;
 const F32_MAX: f32 = 3.40282347e38;
@@ -245,8 +247,22 @@ fn cross(
             gb_inf = false;
             last = -1;
         }
-        if abs(b - a) < 1e-7 {
+        var lo = a;
+        var hi = b;
+        if !(a < b) {
+            lo = b;
+            hi = a;
+        }
+        // No float between the ends (both ≥ 0, so their bits are ordered like their values).
+        let lo_bits = bitcast<u32>(lo);
+        let hi_bits = bitcast<u32>(hi);
+        let gap = select(0u, hi_bits - lo_bits, hi_bits > lo_bits);
+        if gap <= 1u {
             return best;
+        }
+        if it >= ALPHA_FALSI_STEPS {
+            c = bitcast<f32>(lo_bits + gap / 2u);
+            continue;
         }
         var next: f32;
         if !ga_inf && !gb_inf {
@@ -260,12 +276,6 @@ fn cross(
             if den > 0.0 {
                 next = kx / den;
             }
-        }
-        var lo = a;
-        var hi = b;
-        if !(a < b) {
-            lo = b;
-            hi = a;
         }
         if !(next > lo && next < hi) {
             next = 0.5 * (lo + hi);

@@ -26,7 +26,7 @@ use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
 use crate::physics::{
-    lower_bound_speed, time_1d, time_2d, time_2d_at_most, time_2d_exceeds, time_2d_lower_bound,
+    lower_bound_speed, time_1d, time_2d, time_2d_at_most, time_2d_decide, time_2d_lower_bound,
 };
 use rayon::prelude::*;
 
@@ -100,7 +100,7 @@ fn outcomes_on(frame: &Frame, actions: &[Action], speeds: usize, allow_avx2: boo
 }
 
 /// What a worker keeps from direction to direction: the fallback sampling buffers, the line
-/// bounds of each team, and each robot's split hint (see `time_2d_exceeds`; hints only steer
+/// bounds of each team, and each robot's split hint (see `time_2d_decide`; hints only steer
 /// bounds, so which thread saw which robot last changes no answer).
 type Worker = (Fallback, Vec<LineBound>, Vec<LineBound>, Vec<f32>);
 
@@ -197,17 +197,19 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 }
 
 /// Exactly `time_2d_lower_bound(..) <= tk && time_2d(..) <= tk` (the acceptance test of
-/// `physics::intercept`). The split bound (`time_2d_exceeds`, warm from this robot's last
-/// call in `split`) settles most "no"s first; a "no" it proves is the reference's "no" too,
-/// so the order of the tests changes nothing. Physics' early-deciding twin of the α search
-/// settles the rest. The lower-bound test comes last: the screens have already applied it
-/// (shrunk), so it almost never fails, and it is only needed where the search says yes.
+/// `physics::intercept`). The split probes (`time_2d_decide`, warm from this robot's last
+/// call in `split`) settle most cases first, either way, each a proof of the reference's own
+/// answer, so the order of the tests changes nothing. Physics' early-deciding twin of the α
+/// search settles the rest (the close calls). The lower-bound test comes last: the screens
+/// have already applied it (shrunk), so it almost never fails.
 #[inline(never)]
 fn reaches_by(r: &super::frame::SweepRobot, p1: Vec2, tk: f32, split: &mut f32) -> bool {
     let (p0, v, vmax, amax) = (r.pos, r.vel, r.vmax, r.amax);
-    !time_2d_exceeds(p0, v, p1, vmax, amax, tk, split)
-        && time_2d_at_most(p0, v, p1, vmax, amax, tk)
-        && time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
+    let in_time = match time_2d_decide(p0, v, p1, vmax, amax, tk, split) {
+        Some(yes) => yes,
+        None => time_2d_at_most(p0, v, p1, vmax, amax, tk),
+    };
+    in_time && time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -457,8 +459,8 @@ fn search_rest(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> 
         let t_last = (bound - 1) as f32 * dt;
         let mut split = f32::NAN;
         rest_lower_bound(r, last_pos, b.vcap) > t_last
-            || time_2d_exceeds(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last, &mut split)
-            || !time_2d_at_most(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last)
+            || !time_2d_decide(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last, &mut split)
+                .unwrap_or_else(|| time_2d_at_most(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last))
     };
     if hopeless {
         return None;

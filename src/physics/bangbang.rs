@@ -235,10 +235,16 @@ impl Traj1d {
 }
 
 /// Stop the α search once the two axis times differ by less than this (s). The returned time
-/// then exceeds the best time of its monotone interval by at most this much (and is never below).
+/// then exceeds the best time of its monotone interval by at most this much (and is never
+/// below): no split the search could evaluate beats [`time_2d`] by more.
 const ALPHA_TOL: f32 = 1e-4;
-/// Safety cap on iterations per interval (the bisection fallback converges well before).
-const ALPHA_MAX_ITER: usize = 40;
+/// Regula-falsi steps of one crossing search; after them it bisects the floats' bit patterns,
+/// which brings any bracket in [0, 1] down to two adjacent floats within 30 more steps (the
+/// bit patterns of floats in [0, 1] are below 2^30). So every search ends on one of its
+/// proper stops, and [`time_2d`]'s guarantee holds (see [`cross`]).
+const ALPHA_FALSI_STEPS: usize = 16;
+/// A loop bound only: [`ALPHA_FALSI_STEPS`] + 30 evaluations always end the search first.
+const ALPHA_MAX_ITER: usize = ALPHA_FALSI_STEPS + 32;
 
 /// Where one axis' time stops being monotone in its share k of the limits (k = cos α for x,
 /// sin α for y).
@@ -352,7 +358,7 @@ fn cross(
     later: f32,
 ) -> bool {
     let mut last = 0i8;
-    for _ in 0..ALPHA_MAX_ITER {
+    for step in 0..ALPHA_MAX_ITER {
         let s = (1.0 - c * c).max(0.0).sqrt();
         let (tx, ty) = axis_times(d, v, vmax, amax, c, s);
         best.offer(tx.max(ty), c, s);
@@ -382,24 +388,32 @@ fn cross(
             tb = (tx, ty);
             last = -1;
         }
-        if (b - a).abs() < 1e-7 {
+        // No float lies between the ends: both were offered, and nothing between is left.
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        let gap = hi.to_bits().saturating_sub(lo.to_bits());
+        if gap <= 1 {
             return settled(goal, best, later);
         }
         let floor = ta.0.min(tb.0).max(ta.1.min(tb.1));
         if settled(goal, best, floor.min(later)) {
             return true;
         }
-        let mut next = if ga.is_finite() && gb.is_finite() {
-            a + ga * (b - a) / (ga - gb)
+        c = if step >= ALPHA_FALSI_STEPS {
+            // Bisection of the bit patterns (ordered like the values for floats ≥ 0).
+            f32::from_bits(lo.to_bits() + gap / 2)
         } else {
-            let (kx, ky) = (tx * c, ty * s);
-            kx / (kx * kx + ky * ky).sqrt()
+            let next = if ga.is_finite() && gb.is_finite() {
+                a + ga * (b - a) / (ga - gb)
+            } else {
+                let (kx, ky) = (tx * c, ty * s);
+                kx / (kx * kx + ky * ky).sqrt()
+            };
+            if next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            }
         };
-        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        c = next;
     }
     settled(goal, best, later)
 }
@@ -594,7 +608,7 @@ pub fn lower_bound_speed(v0: Vec2, vmax: f32) -> f32 {
     }
 }
 
-/// Probes of the split search in [`time_2d_exceeds`]: enough to settle most clear "no"s from
+/// Probes of the split search in [`time_2d_decide`]: enough to settle most clear cases from
 /// a warm hint; the rest are left to the exact decision.
 const SPLIT_PROBES: usize = 4;
 
@@ -619,12 +633,13 @@ fn axis_probe(dx: f32, v0: f32, vmax: f32, amax: f32, k: f32) -> (f32, f32) {
     }
 }
 
-/// Proves `time_2d(p0, v0, p1, vmax, amax) > t` where it can; `false` means "not proven"
-/// (the answer may be either). Cheap: at most [`SPLIT_PROBES`] pairs of 1D times, no window
-/// or seed set-up, and usually one pair when `hint` (a cos α, carried from call to call by
-/// the caller; NaN for none) comes from a nearby target.
+/// Settles `time_2d(p0, v0, p1, vmax, amax) <= t` where a few split probes can: `Some(false)`
+/// when it is proven false, `Some(true)` when proven true, `None` when neither (then only the
+/// exact decision, [`time_2d_at_most`], can tell). Cheap: at most [`SPLIT_PROBES`] pairs of 1D
+/// times, no window or seed set-up, and usually one pair when `hint` (a cos α, carried from
+/// call to call by the caller; NaN for none) comes from a nearby target.
 ///
-/// Why it is valid: write X(c) for the lowest x time at any share c' ≤ c and Y(c) for the
+/// Why a "no" is valid: write X(c) for the lowest x time at any share c' ≤ c and Y(c) for the
 /// lowest y time at any split c' ≥ c, i.e. any sin α ≤ sqrt(1 − c²) (both from
 /// [`axis_probe`]). With probes c_lo ≤ c_hi, every split below c_lo has Tx ≥ X(c_lo), every
 /// split above c_hi has Ty ≥ Y(c_hi), and every split between has Tx ≥ X(c_hi) and
@@ -635,11 +650,19 @@ fn axis_probe(dx: f32, v0: f32, vmax: f32, amax: f32, k: f32) -> (f32, f32) {
 /// floors rest on, see [`settled_floor`]). Robots with an idle axis (`solve_alpha`'s 1D
 /// cases) give X = 0 or Y = 0, so they are never rejected here.
 ///
+/// Why a "yes" is valid: [`time_2d`] is never more than [`ALPHA_TOL`] above the time of any
+/// split c it could evaluate (with s = sqrt(1 − c²) computed as it does): on each monotone
+/// interval its crossing search stops within the tolerance of the crossing, or at adjacent
+/// floats (see [`cross`]), and the intervals it skips cannot beat its best by more. So a
+/// probe whose time is at most t − [`ALPHA_TOL`] (less 2e-5, relative and absolute, for
+/// rounding) proves the answer. Robots with an idle axis are left to the exact decision:
+/// `time_2d` gives them the 1D time with the full limits, which a split may beat.
+///
 /// The probes refine the split like the exact search's first step (as if each time were
 /// inversely proportional to its share), bracketed by the probes so far; the last probe is
 /// left in `hint`.
 #[inline]
-pub fn time_2d_exceeds(
+pub fn time_2d_decide(
     p0: Vec2,
     v0: Vec2,
     p1: Vec2,
@@ -647,7 +670,7 @@ pub fn time_2d_exceeds(
     amax: f32,
     t: f32,
     hint: &mut f32,
-) -> bool {
+) -> Option<bool> {
     let d = p1 - p0;
     let mut c = if hint.is_nan() {
         braking_seed(d, v0, amax)
@@ -664,7 +687,7 @@ pub fn time_2d_exceeds(
         let (tx, x) = axis_probe(d.x, v0.x, vmax, amax, c);
         let (ty, y) = axis_probe(d.y, v0.y, vmax, amax, s);
         if x.is_nan() || y.is_nan() {
-            return false;
+            return None;
         }
         if x >= y {
             (c_lo, x_lo, y_lo) = (c, x, y);
@@ -673,23 +696,27 @@ pub fn time_2d_exceeds(
         }
         let floor = x_lo.min(y_hi).min(x_hi.max(y_lo));
         if floor * (1.0 - 1e-4) - 1e-4 > t {
-            return true;
+            return Some(false);
         }
-        if tx.max(ty) <= t {
-            // This split arrives in time: most likely a "yes", for the exact decision.
-            return false;
+        let f = tx.max(ty);
+        if f <= t {
+            // This split arrives in time: a "yes" if it has the margin, else most likely a
+            // close "yes", for the exact decision.
+            let idle = (d.x == 0.0 && v0.x == 0.0) || (d.y == 0.0 && v0.y == 0.0);
+            let sure = f <= t * (1.0 - 2e-5) - ALPHA_TOL - 2e-5 && !idle;
+            return sure.then_some(true);
         }
         let (kx, ky) = (x * c, y * s);
         let norm = (kx * kx + ky * ky).sqrt();
         let next = kx / norm;
-        if next > c_lo && next < c_hi {
-            (c, s) = (next, ky / norm);
+        c = if next > c_lo && next < c_hi {
+            next
         } else {
-            c = 0.5 * (c_lo + c_hi);
-            s = (1.0 - c * c).max(0.0).sqrt();
-        }
+            0.5 * (c_lo + c_hi)
+        };
+        s = (1.0 - c * c).max(0.0).sqrt();
     }
-    false
+    None
 }
 
 /// The cos α of the direction from the braking point to the target (exact for a robot at
@@ -823,32 +850,97 @@ mod tests {
         assert!(decided < full, "{decided} vs {full}");
     }
 
-    /// The split bound never proves a "no" that `time_2d` contradicts, whatever the hint, and
-    /// it does prove most clear "no"s.
+    /// The split probes never settle a case against `time_2d(..) <= goal`, whatever the hint
+    /// (goals on both sides of the time, close and far; robots with windows and idle axes),
+    /// and they settle most clear cases.
     #[test]
-    fn exceeds_is_a_valid_bound() {
+    fn decide_never_contradicts_time_2d() {
         let mut r = uniform(0x0bad_5eed);
-        let (mut proven, mut clear_no) = (0u32, 0u32);
-        for _ in 0..50_000 {
-            let d = Vec2::new(r(-12.0, 12.0), r(-9.0, 9.0));
-            let v = Vec2::new(r(-4.0, 4.0), r(-4.0, 4.0));
+        let (mut proven_no, mut clear_no, mut proven_yes, mut clear_yes) = (0u32, 0, 0, 0);
+        for case in 0..50_000 {
+            let scale = if case % 5 == 0 { 0.3 } else { 10.0 };
+            let mut d = Vec2::new(r(-scale, scale), r(-scale, scale));
+            let mut v = Vec2::new(r(-4.0, 4.0), r(-4.0, 4.0));
+            if case % 7 == 0 {
+                (d.x, v.x) = (0.0, 0.0);
+            }
             let t = time_2d(Vec2::zeros(), v, d, 3.0, 4.5);
-            for goal in [t * r(0.5, 1.0), t - r(0.0, 1e-3), t * r(0.0, 1.5)] {
+            let goals = [
+                t * r(0.5, 1.0),
+                t - r(0.0, 1e-3),
+                t * r(0.0, 1.5),
+                t + r(0.0, 1e-3),
+                t * r(1.0, 1.5) + ALPHA_TOL,
+            ];
+            for goal in goals {
                 let mut hint = if r(0.0, 1.0) < 0.2 {
                     f32::NAN
                 } else {
                     r(-0.5, 1.5)
                 };
-                let yes = time_2d_exceeds(Vec2::zeros(), v, d, 3.0, 4.5, goal, &mut hint);
-                assert!(!yes || t > goal, "d {d:?} v {v:?} t {t} goal {goal}");
+                let said = time_2d_decide(Vec2::zeros(), v, d, 3.0, 4.5, goal, &mut hint);
+                if let Some(yes) = said {
+                    assert_eq!(yes, t <= goal, "d {d:?} v {v:?} t {t} goal {goal}");
+                }
                 if t > goal * 1.05 {
                     clear_no += 1;
-                    proven += yes as u32;
+                    proven_no += (said == Some(false)) as u32;
+                }
+                if t * 1.05 < goal {
+                    clear_yes += 1;
+                    proven_yes += (said == Some(true)) as u32;
                 }
             }
         }
-        println!("proven {proven} of {clear_no} clear no's");
-        assert!(proven * 2 > clear_no, "{proven} of {clear_no}");
+        println!("proven {proven_no} of {clear_no} clear no's, {proven_yes} of {clear_yes} yes's");
+        assert!(proven_no * 2 > clear_no, "{proven_no} of {clear_no}");
+        assert!(proven_yes * 2 > clear_yes, "{proven_yes} of {clear_yes}");
+    }
+
+    /// [`time_2d`]'s guarantee, which [`time_2d_decide`]'s "yes" rests on: no split (a float
+    /// c in (0, 1), s as the search computes it) arrives more than [`ALPHA_TOL`] (plus
+    /// rounding) before the returned time. Splits are drawn anywhere, near the search's own
+    /// optimum and near the windows' braking points, for robots at rest, moving and fast.
+    #[test]
+    fn no_split_beats_time_2d_by_more_than_the_tolerance() {
+        let mut r = uniform(0x5eed_1e55);
+        let (vmax, amax) = (3.0, 4.5);
+        let mut worst = f32::NEG_INFINITY;
+        for case in 0..40_000 {
+            let scale = [0.05, 1.0, 12.0][case % 3];
+            let d = Vec2::new(r(-scale, scale), r(-scale, scale));
+            let speed = [0.0, 1.0, 4.0, 6.0][case % 4];
+            let v = Vec2::new(r(-speed, speed), r(-speed, speed));
+            let (c_best, _, t) = solve_alpha(d, v, vmax, amax, Goal::Optimum);
+            let mut probes = vec![c_best];
+            for _ in 0..4 {
+                probes.push(r(0.0, 1.0));
+                probes.push(c_best * (1.0 + r(-1e-2, 1e-2)));
+                probes.push(c_best * (1.0 + r(-1e-5, 1e-5)));
+            }
+            for (dx, vx, is_x) in [(d.x, v.x, true), (d.y, v.y, false)] {
+                if let Some((kb, ks)) = axis_window(dx, vx, vmax, amax) {
+                    for k in [kb, ks, kb * (1.0 + r(-1e-4, 1e-4))] {
+                        let other = (1.0 - k * k).max(0.0).sqrt();
+                        probes.push(if is_x { k } else { other });
+                    }
+                }
+            }
+            for c in probes {
+                if !(c > 0.0 && c < 1.0) {
+                    continue;
+                }
+                let s = (1.0 - c * c).max(0.0).sqrt();
+                let (tx, ty) = axis_times(d, v, vmax, amax, c, s);
+                let f = tx.max(ty);
+                worst = worst.max((t - f) / ALPHA_TOL);
+                assert!(
+                    t <= (f + ALPHA_TOL) * (1.0 + 1e-5) + 1e-5,
+                    "d {d:?} v {v:?} t {t} c {c} f {f}"
+                );
+            }
+        }
+        println!("worst (time_2d - split time) / ALPHA_TOL: {worst}");
     }
 
     #[test]

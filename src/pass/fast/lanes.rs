@@ -115,7 +115,7 @@ pub fn max(a: f32, b: f32) -> f32 {
 /// A lower bound on `time_2d` to the targets at offsets (dx, dy) from the robot, lane by
 /// lane, for the lanes in `live` (the others are not computed to any purpose): the larger of
 /// [`crate::physics::time_2d_lower_bound`] (1D times along and across the line to the
-/// target) and the split bound of [`crate::physics::time_2d_exceeds`] with [`PROBES`] probes
+/// target) and the split bound of [`crate::physics::time_2d_decide`] with [`PROBES`] probes
 /// from the split `c0` (cos α), lane by lane (see there why it is valid: the lower of the two
 /// axes' envelopes at a probe bounds every split beyond it, and a bracket of two probes
 /// every split between). Stops early once every lane in `live` exceeds `tk`. Returns the
