@@ -182,7 +182,25 @@ pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32
     if total <= 0.0 {
         return (0.0, 0.0);
     }
-    let goal_dist = axis.norm();
+    // The goal line's normal, pointing away from p.
+    let line = posts[1] - posts[0];
+    let normal = Vec2::new(-line.y, line.x).normalize();
+    let beyond = if normal.dot(&(posts[0] - p)) >= 0.0 {
+        normal
+    } else {
+        -normal
+    };
+    // A disc that lies wholly outside one of the cone's edges (seen from p, the goal spans
+    // less than π) covers nothing: that test needs no trigonometry, and most blockers fail
+    // it. Kept a little loose, so that a disc it skips would have covered nothing anyway.
+    let (r0, r1) = (posts[0] - p, posts[1] - p);
+    let sgn = (r0.x * r1.y - r0.y * r1.x).signum();
+    let (out0, out1) = (
+        -radius * r0.norm() * (1.0 + 1e-3),
+        -radius * r1.norm() * (1.0 + 1e-3),
+    );
+    let outside =
+        |d: Vec2| sgn * (r0.x * d.y - r0.y * d.x) < out0 || sgn * (d.x * r1.y - d.y * r1.x) < out1;
     // The covered intervals, on the stack for a team's worth of blockers.
     let mut stack = [(0.0f32, 0.0f32); 16];
     let mut heap = Vec::new();
@@ -191,11 +209,14 @@ pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32
         let d = o - p;
         let dist = d.norm();
         // Behind the point (seen from the goal) or beyond the goal line: no block.
-        if d.dot(&axis) <= 0.0 || dist > goal_dist + radius {
+        if d.dot(&axis) <= 0.0 || (o - posts[0]).dot(&beyond) > radius {
             continue;
         }
         if dist <= radius {
             return (0.0, total);
+        }
+        if outside(d) {
+            continue;
         }
         let half = (radius / dist).asin();
         let c = rel(d);
@@ -304,6 +325,53 @@ mod tests {
             "{} vs {want2}",
             f.open_angle * PI
         );
+    }
+
+    /// The open angle equals a count of unblocked rays towards the goal, for points and
+    /// blockers all over the half field (most blockers outside the goal's cone, some on its
+    /// edges): the cone-edge shortcut skips only discs that cover nothing. (Blockers are kept
+    /// a radius off the goal line, where a disc across it counts with its whole angle, and
+    /// off the point itself.)
+    #[test]
+    fn open_angle_matches_rays() {
+        let mut seed = 99u32;
+        let mut rnd = |lo: f32, hi: f32| {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            lo + (hi - lo) * (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let posts = [Vec2::new(6.0, -0.9), Vec2::new(6.0, 0.9)];
+        let r = 0.09 + BALL_RADIUS;
+        for _ in 0..300 {
+            let p = Vec2::new(rnd(0.0, 5.5), rnd(-4.5, 4.5));
+            let blockers: Vec<Vec2> = (0..11)
+                .map(|_| Vec2::new(rnd(p.x, 6.0 - r), rnd(-4.5, 4.5)))
+                .filter(|o| (o - p).norm() > r)
+                .collect();
+            let (open, total) = open_goal_angle(p, posts, &blockers, r);
+            let rays = 4000;
+            let (a0, a1) = (
+                (posts[0] - p).y.atan2((posts[0] - p).x),
+                (posts[1] - p).y.atan2((posts[1] - p).x),
+            );
+            let free = (0..rays)
+                .filter(|&i| {
+                    let a = a0 + (a1 - a0) * (i as f32 + 0.5) / rays as f32;
+                    let u = Vec2::new(a.cos(), a.sin());
+                    let reach = (6.0 - p.x) / u.x;
+                    blockers.iter().all(|&o| {
+                        let d = o - p;
+                        // The disc meets the segment from p to the goal line.
+                        let along = d.dot(&u).clamp(0.0, reach);
+                        (d - u * along).norm() >= r
+                    })
+                })
+                .count();
+            let want = total * free as f32 / rays as f32;
+            assert!(
+                (open - want).abs() < 2e-3 * total + 1e-4,
+                "p {p:?} open {open} rays {want}"
+            );
+        }
     }
 
     #[test]
