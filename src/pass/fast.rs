@@ -26,7 +26,8 @@ use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
 use crate::physics::{
-    lower_bound_speed, time_1d, time_2d, time_2d_at_most, time_2d_decide, time_2d_lower_bound,
+    lower_bound_speed, proving_split_time, time_1d, time_2d, time_2d_at_most, time_2d_decide,
+    time_2d_lower_bound,
 };
 use rayon::prelude::*;
 
@@ -313,7 +314,12 @@ fn scan<const AVX: bool>(
             // The split hint, else a middling split (any is valid).
             let c0 = if split.is_nan() { 0.7 } else { *split };
             let c0 = c0.clamp(1e-4, 1.0 - 1e-6);
-            let (bound, probed) = lanes::bound_2d::<AVX>(&dx, &dy, &mover, c0, &tk, live, shrink);
+            let mut proving = [0.0; LANES];
+            for j in 0..LANES {
+                proving[j] = proving_split_time(tk[j]);
+            }
+            let (bound, probed, sure) =
+                lanes::bound_2d::<AVX>(&dx, &dy, &mover, c0, &tk, &proving, live, shrink);
             live &= lanes::keep::<AVX>(&bound, &tk, shrink);
             if live != 0 {
                 *split = probed[live.trailing_zeros() as usize];
@@ -322,7 +328,16 @@ fn scan<const AVX: bool>(
                 let j = live.trailing_zeros() as usize;
                 live &= live - 1;
                 let p = Vec2::new(px[j], py[j]);
-                if reaches_by(r, p, tk[j], split) {
+                let idle = (dx[j] == 0.0 && r.vel.x == 0.0) || (dy[j] == 0.0 && r.vel.y == 0.0);
+                let in_time = if sure & (1 << j) != 0 && !idle {
+                    // A probe arrived with the margin of time_2d's guarantee: only the
+                    // acceptance test's lower bound is left.
+                    *split = probed[j];
+                    time_2d_lower_bound(r.pos, r.vel, p, r.vmax, r.amax) <= tk[j]
+                } else {
+                    reaches_by(r, p, tk[j], split)
+                };
+                if in_time {
                     return Some(Hit {
                         id: b.id,
                         k: (k0 + j) as u32,

@@ -703,7 +703,7 @@ pub fn time_2d_decide(
             // This split arrives in time: a "yes" if it has the margin, else most likely a
             // close "yes", for the exact decision.
             let idle = (d.x == 0.0 && v0.x == 0.0) || (d.y == 0.0 && v0.y == 0.0);
-            let sure = f <= t * (1.0 - 2e-5) - ALPHA_TOL - 2e-5 && !idle;
+            let sure = f <= proving_split_time(t) && !idle;
             return sure.then_some(true);
         }
         let (kx, ky) = (x * c, y * s);
@@ -717,6 +717,14 @@ pub fn time_2d_decide(
         s = (1.0 - c * c).max(0.0).sqrt();
     }
     None
+}
+
+/// The longest time of a split (a float c in (0, 1), with s = sqrt(max(1 − c², 0)) computed
+/// as the α search does) that proves `time_2d(..) <= t` for a robot with no idle axis (see
+/// [`time_2d_decide`]): t less [`ALPHA_TOL`], less 2e-5 (relative and absolute) for rounding.
+#[inline(always)]
+pub fn proving_split_time(t: f32) -> f32 {
+    t * (1.0 - 2e-5) - ALPHA_TOL - 2e-5
 }
 
 /// The cos α of the direction from the braking point to the target (exact for a robot at

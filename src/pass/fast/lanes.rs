@@ -88,6 +88,29 @@ pub fn keep<const AVX: bool>(t: &Lanes, tk: &Lanes, shrink: impl Fn(f32) -> f32)
     mask
 }
 
+/// The lanes with `t <= limit` (bit i = lane i); a NaN is never within. One vector compare
+/// and a sign-bit move with `AVX` (see [`keep`]).
+#[inline(always)]
+pub fn within<const AVX: bool>(t: &Lanes, limit: &Lanes) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    if AVX {
+        use std::arch::x86_64::{_CMP_LE_OQ, _mm256_cmp_ps, _mm256_loadu_ps, _mm256_movemask_ps};
+        // SAFETY: as in `keep`; "less or equal, ordered" is false for NaN, as is the plain
+        // test below.
+        return unsafe {
+            _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(
+                _mm256_loadu_ps(t.as_ptr()),
+                _mm256_loadu_ps(limit.as_ptr()),
+            ))
+        } as u32;
+    }
+    let mut mask = 0;
+    for i in 0..LANES {
+        mask |= ((t[i] <= limit[i]) as u32) << i;
+    }
+    mask
+}
+
 /// A robot, as the 2D bound of [`bound_2d`] sees it.
 pub struct Mover {
     pub vel: (f32, f32),
@@ -98,7 +121,7 @@ pub struct Mover {
 }
 
 /// Split probes per lane in [`bound_2d`].
-const PROBES: usize = 3;
+const PROBES: usize = 8;
 
 /// The smaller of `a` and `b` (either when one is NaN), as one vector instruction.
 #[inline(always)]
@@ -118,8 +141,15 @@ pub fn max(a: f32, b: f32) -> f32 {
 /// target) and the split bound of [`crate::physics::time_2d_decide`] with [`PROBES`] probes
 /// from the split `c0` (cos α), lane by lane (see there why it is valid: the lower of the two
 /// axes' envelopes at a probe bounds every split beyond it, and a bracket of two probes
-/// every split between). Stops early once every lane in `live` exceeds `tk`. Returns the
-/// bounds and the last split probed in each lane.
+/// every split between). Stops early once every lane in `live` is either rejected or proven
+/// in time (see below).
+///
+/// Returns the bounds, the last split probed in each lane, and the lanes that a probe proved
+/// to arrive by `tk` (its time at most `proving[i]`, see
+/// [`crate::physics::proving_split_time`]): the probes are splits exactly as the α search
+/// evaluates them (s = sqrt(max(1 − c², 0)), the same 1D formula, the same operations), so
+/// this is `time_2d_decide`'s "yes", valid for robots with no idle axis (the caller's test).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn bound_2d<const AVX: bool>(
     dx: &Lanes,
@@ -127,9 +157,10 @@ pub fn bound_2d<const AVX: bool>(
     m: &Mover,
     c0: f32,
     tk: &Lanes,
+    proving: &Lanes,
     live: u32,
     shrink: impl Fn(f32) -> f32 + Copy,
-) -> (Lanes, Lanes) {
+) -> (Lanes, Lanes, u32) {
     let (vx, vy) = m.vel;
     let mut dist = [0.0; LANES];
     let mut v_along = [0.0; LANES];
@@ -160,12 +191,24 @@ pub fn bound_2d<const AVX: bool>(
     let mut s = splat((1.0 - c0 * c0).max(0.0).sqrt());
     let (mut c_lo, mut x_lo, mut y_lo) = (splat(0.0), splat(f32::INFINITY), splat(0.0));
     let (mut c_hi, mut x_hi, mut y_hi) = (splat(1.0), splat(0.0), splat(f32::INFINITY));
+    let mut sure = 0;
     for _ in 0..PROBES {
-        if keep::<AVX>(&out, tk, shrink) & live == 0 {
+        if keep::<AVX>(&out, tk, shrink) & live & !sure == 0 {
             break;
         }
-        let x = axis_floor(dx, vx, m.vmax, m.amax, &c);
-        let y = axis_floor(dy, vy, m.vmax, m.amax, &s);
+        let (x, tx) = axis_floor(dx, vx, m.vmax, m.amax, &c);
+        let (y, ty) = axis_floor(dy, vy, m.vmax, m.amax, &s);
+        // The split's own time, where its shares were not raised to the least share.
+        let mut split_time = [0.0; LANES];
+        for i in 0..LANES {
+            let exact = (c[i] >= MIN_SHARE) & (s[i] >= MIN_SHARE);
+            split_time[i] = if exact {
+                max(tx[i], ty[i])
+            } else {
+                f32::INFINITY
+            };
+        }
+        sure |= within::<AVX>(&split_time, proving);
         // Simple select loops (rather than one loop with many), which vectorize.
         for i in 0..LANES {
             let lo = x[i] >= y[i];
@@ -184,35 +227,37 @@ pub fn bound_2d<const AVX: bool>(
             out[i] = max(out[i], floor);
         }
         // The next probe: as if each time were inversely proportional to its share, else
-        // the bracket's middle.
+        // the bracket's middle; s from c as the α search computes it.
         for i in 0..LANES {
             let (kx, ky) = (x[i] * c[i], y[i] * s[i]);
-            let inv_norm = 1.0 / (kx * kx + ky * ky).sqrt();
-            let (nc, ns) = (kx * inv_norm, ky * inv_norm);
+            let nc = kx / (kx * kx + ky * ky).sqrt();
             let mid = 0.5 * (c_lo[i] + c_hi[i]);
-            let s_mid = max(1.0 - mid * mid, 0.0).sqrt();
             let inside = (nc > c_lo[i]) & (nc < c_hi[i]);
             c[i] = if inside { nc } else { mid };
-            s[i] = if inside { ns } else { s_mid };
+            s[i] = max(1.0 - c[i] * c[i], 0.0).sqrt();
         }
     }
-    (out, c)
+    (out, c, sure & live)
 }
+
+/// Shares below this are raised to it by [`axis_floor`].
+const MIN_SHARE: f32 = 1e-6;
 
 /// The lowest time of one axis at any share up to `k` (lane by lane; see
 /// `physics::bangbang::axis_probe`): its time at `k`, or the braking point's 2d/u where a
-/// window may lie below `k` (taken 1e-3 early, relative, against rounding).
+/// window may lie below `k` (taken 1e-3 early, relative, against rounding); and the time at
+/// `k` itself.
 ///
-/// Shares are taken at least 1e-6: a share that rounded to 0 would give 0/0 (a NaN that the
-/// bracket's min and max would silently drop), and a larger share only lowers the envelope
-/// (it covers more shares), so the bound stays valid.
+/// Shares are taken at least [`MIN_SHARE`]: a share that rounded to 0 would give 0/0 (a NaN
+/// that the bracket's min and max would silently drop), and a larger share only lowers the
+/// envelope (it covers more shares), so the bound stays valid.
 #[inline(always)]
-fn axis_floor(dx: &Lanes, v0: f32, vmax: f32, amax: f32, k: &Lanes) -> Lanes {
+fn axis_floor(dx: &Lanes, v0: f32, vmax: f32, amax: f32, k: &Lanes) -> (Lanes, Lanes) {
     let mut k = *k;
     let mut vk = [0.0; LANES];
     let mut ak = [0.0; LANES];
     for i in 0..LANES {
-        k[i] = max(k[i], 1e-6);
+        k[i] = max(k[i], MIN_SHARE);
         vk[i] = vmax * k[i];
         ak[i] = amax * k[i];
     }
@@ -225,7 +270,7 @@ fn axis_floor(dx: &Lanes, v0: f32, vmax: f32, amax: f32, k: &Lanes) -> Lanes {
         let brake = 2.0 * d / u;
         out[i] = if window { min(t[i], brake) } else { t[i] };
     }
-    out
+    (out, t)
 }
 
 #[cfg(test)]
@@ -267,10 +312,12 @@ mod tests {
     }
 
     /// The 2D bound never exceeds `time_2d` (once shrunk), whatever the split it starts
-    /// from, for moving robots, targets on an axis and robots idle on one axis.
+    /// from, for moving robots, targets on an axis and robots idle on one axis; and a lane
+    /// it proves in time (no idle axis) is in time, while most clear cases are proven.
     #[test]
     fn bound_2d_is_a_lower_bound() {
         let mut r = uniform(11);
+        let (mut proven, mut clear) = (0u32, 0u32);
         for case in 0..20_000 {
             let v = match case % 4 {
                 0 => Vec2::zeros(),
@@ -291,8 +338,10 @@ mod tests {
             let t: Lanes = std::array::from_fn(|i| {
                 time_2d(Vec2::zeros(), v, Vec2::new(dx[i], dy[i]), 3.0, 4.5)
             });
-            let goal: Lanes = std::array::from_fn(|i| t[i] * r(0.5, 1.0));
-            let (bound, _) = bound_2d::<false>(&dx, &dy, &m, c0, &goal, 0xff, shrink);
+            let goal: Lanes = std::array::from_fn(|i| t[i] * r(0.5, 1.5));
+            let proving = goal.map(crate::physics::proving_split_time);
+            let (bound, _, sure) =
+                bound_2d::<false>(&dx, &dy, &m, c0, &goal, &proving, 0xff, shrink);
             for i in 0..LANES {
                 assert!(
                     !(shrink(bound[i]) > t[i]),
@@ -302,7 +351,22 @@ mod tests {
                     t[i],
                     bound[i]
                 );
+                let idle = (dx[i] == 0.0 && v.x == 0.0) || (dy[i] == 0.0 && v.y == 0.0);
+                if sure & (1 << i) != 0 && !idle {
+                    assert!(
+                        t[i] <= goal[i],
+                        "v {v:?} d {} {} t {} goal {}",
+                        dx[i],
+                        dy[i],
+                        t[i],
+                        goal[i]
+                    );
+                    proven += 1;
+                }
+                clear += (t[i] * 1.05 < goal[i]) as u32;
             }
         }
+        println!("proven in time: {proven} of {clear} clear cases");
+        assert!(proven * 2 > clear, "{proven} of {clear}");
     }
 }
