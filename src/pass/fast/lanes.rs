@@ -180,10 +180,13 @@ pub fn bound_2d<const AVX: bool>(
     }
     let (vb, a) = (splat(m.v_bound), splat(m.amax));
     let along = time_1d(&dist, &v_along, &vb, &a);
-    let across = time_1d(&splat(0.0), &v_across, &vb, &a);
     let mut out = [0.0; LANES];
+    let inv_a = 1.0 / m.amax;
     for i in 0..LANES {
-        out[i] = max(along[i], across[i]);
+        // time_1d(0, v_across, v_bound, amax) in closed form: brake (|v|/a) and come back
+        // rest to rest over v²/2a, a triangle (its peak |v|/√2 stays below v_bound ≥ |v|).
+        let across = v_across[i].abs() * (1.0 + std::f32::consts::SQRT_2) * inv_a;
+        out[i] = max(along[i], across);
     }
     // The split bound, bracketed lane by lane: at c = 0 the x axis has no share, at c = 1
     // the y axis has none.
