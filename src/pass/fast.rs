@@ -231,9 +231,11 @@ fn rest_lower_bound(r: &super::frame::SweepRobot, p: Vec2, vcap: f32) -> f32 {
 /// Steps per block of the block bound.
 const BLOCK: usize = 16;
 
-/// The first accepted step of `robot` in `start..end`, [`LANES`] steps at a time: the
-/// along-line bound screens every step of a batch, the 2D bound ([`lanes::bound_2d`]) the
-/// steps it keeps, and the exact test ([`reaches_by`]) the rest, in order.
+/// The first accepted step of `robot` in `start..end`, [`LANES`] steps at a time: the 2D
+/// bound ([`lanes::bound_2d`]) screens every reachable step of a batch (its split probes also
+/// prove most "yes"es), and the exact test ([`reaches_by`]) settles the rest, in order. (The
+/// along-line bound screens whole blocks before, in [`search_samples`]; per step it rejected
+/// too little to pay for itself.)
 #[inline(always)]
 fn scan<const AVX: bool>(
     frame: &Frame,
@@ -244,8 +246,6 @@ fn scan<const AVX: bool>(
     end: usize,
     split: &mut f32,
 ) -> Option<Hit> {
-    // Where the robot would stop along the line if it braked now, relative to it.
-    let stop = b.v_along * b.v_along.abs() / (2.0 * r.amax);
     let mover = lanes::Mover {
         vel: (r.vel.x, r.vel.y),
         vmax: r.vmax,
@@ -255,37 +255,21 @@ fn scan<const AVX: bool>(
     let mut k0 = start;
     while k0 < end {
         let n = (end - k0).min(LANES);
-        // Steps past `end` are padded with the last one and masked off.
-        let mut along = [0.0; LANES];
+        // Steps past `end` are masked off.
         let mut reach = [false; LANES];
         if n == LANES {
-            along.copy_from_slice(&path.along[k0..k0 + LANES]);
             reach.copy_from_slice(&path.reach[k0..k0 + LANES]);
         } else {
-            for j in 0..LANES {
-                along[j] = path.along[k0 + j.min(n - 1)];
-                reach[j] = j < n && path.reach[k0 + j];
-            }
+            reach[..n].copy_from_slice(&path.reach[k0..k0 + n]);
         }
-        let mut x = [0.0; LANES];
         let mut tk = [0.0; LANES];
         let mut live = 0u32;
         for j in 0..LANES {
-            // The along-line bound at the offset within ALONG_PAD of the table's that is
-            // nearest the stop point (time_1d grows away from it).
-            let xj = along[j] - b.along;
-            x[j] = lanes::min(lanes::max(stop, xj - ALONG_PAD), xj + ALONG_PAD);
             // Exactly `k as f32 * dt`: integers this small are exact in f32, and so is their
             // sum (which vectorizes where the conversion of k0 + j would not).
             tk[j] = (k0 as f32 + j as f32) * frame.dt;
             live |= (reach[j] as u32) << j;
         }
-        let (v, vcap, a) = (
-            lanes::splat(b.v_along),
-            lanes::splat(b.vcap),
-            lanes::splat(r.amax),
-        );
-        live &= lanes::keep::<AVX>(&lanes::time_1d(&x, &v, &vcap, &a), &tk, shrink);
         if live != 0 {
             let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
             // Positions as two arrays (x, y), which the bounds read lane by lane.
