@@ -2,7 +2,11 @@
 //!
 //! Exactness rests on three facts:
 //! 1. A step is accepted by exactly the test [`crate::physics::intercept`] applies (reachable,
-//!    `time_2d_lower_bound ≤ k·Δt`, `time_2d ≤ k·Δt`), on exactly the same samples.
+//!    `time_2d_lower_bound ≤ k·Δt`, `time_2d ≤ k·Δt`), on exactly the same samples. Its
+//!    second half is mostly settled by a proof rather than the search: `time_2d` is never
+//!    more than its tolerance above the time of any split the α search could evaluate, so a
+//!    split probe that arrives by k·Δt with that margin proves it
+//!    ([`crate::physics::time_2d_decide`], and the same probes in [`lanes::bound_2d`]).
 //! 2. Steps and robots are only skipped on a *valid* lower bound of `time_2d`, shrunk by a slack
 //!    far above f32 rounding. The bounds work in the frame of the kick line (unit u, normal n):
 //!    the α model's motion has |a| ≤ amax and |v| ≤ V = sqrt(|v0|² + vmax²) (each axis keeps
@@ -26,8 +30,8 @@ use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
 use crate::physics::{
-    lower_bound_speed, proving_split_time, time_1d, time_2d, time_2d_at_most, time_2d_decide,
-    time_2d_lower_bound,
+    has_idle_axis, lower_bound_speed, proving_split_time, time_1d, time_2d, time_2d_at_most,
+    time_2d_decide, time_2d_lower_bound,
 };
 use rayon::prelude::*;
 
@@ -312,7 +316,7 @@ fn scan<const AVX: bool>(
                 let j = live.trailing_zeros() as usize;
                 live &= live - 1;
                 let p = Vec2::new(px[j], py[j]);
-                let idle = (dx[j] == 0.0 && r.vel.x == 0.0) || (dy[j] == 0.0 && r.vel.y == 0.0);
+                let idle = has_idle_axis(dx[j], dy[j], r.vel);
                 let in_time = if sure & (1 << j) != 0 && !idle {
                     // A probe arrived with the margin of time_2d's guarantee: only the
                     // acceptance test's lower bound is left.

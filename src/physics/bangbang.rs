@@ -702,8 +702,7 @@ pub fn time_2d_decide(
         if f <= t {
             // This split arrives in time: a "yes" if it has the margin, else most likely a
             // close "yes", for the exact decision.
-            let idle = (d.x == 0.0 && v0.x == 0.0) || (d.y == 0.0 && v0.y == 0.0);
-            let sure = f <= proving_split_time(t) && !idle;
+            let sure = f <= proving_split_time(t) && !has_idle_axis(d.x, d.y, v0);
             return sure.then_some(true);
         }
         let (kx, ky) = (x * c, y * s);
@@ -725,6 +724,13 @@ pub fn time_2d_decide(
 #[inline(always)]
 pub fn proving_split_time(t: f32) -> f32 {
     t * (1.0 - 2e-5) - ALPHA_TOL - 2e-5
+}
+
+/// Whether a robot at offset (dx, dy) from its target, moving at `v0`, has an axis with
+/// nothing to do: the α search's 1D cases, where [`proving_split_time`] proves nothing.
+#[inline(always)]
+pub fn has_idle_axis(dx: f32, dy: f32, v0: Vec2) -> bool {
+    (dx == 0.0 && v0.x == 0.0) || (dy == 0.0 && v0.y == 0.0)
 }
 
 /// The cos α of the direction from the braking point to the target (exact for a robot at

@@ -1,10 +1,14 @@
-//! The fast path's per-step lower bounds, [`LANES`] steps at a time.
+//! The fast path's per-step bounds and proofs, [`LANES`] steps at a time.
 //!
 //! Plain loops over fixed-size arrays, branch-free (both sides of every case computed, then
-//! selected), so that the compiler turns them into vector instructions. They only *screen*:
-//! a step they reject provably fails (each bound is the same formula as its scalar twin,
-//! shrunk by far more than the rounding of either), and every step they keep goes through the
-//! exact test. So how the compiler vectorizes them, or rounds inside, cannot change an answer.
+//! selected), so that the compiler turns them into vector instructions. A step they reject
+//! provably fails (each bound is the same formula as its scalar twin, shrunk by far more than
+//! the rounding of either), so how the compiler vectorizes or rounds those cannot change an
+//! answer. A step they prove in time (see [`bound_2d`]) rests on a split's time computed by
+//! exactly the operations of the α search's own evaluation ([`time_1d`] here is
+//! `physics::time_1d` operation for operation, and Rust neither reorders nor fuses float
+//! operations), with the margin of `time_2d`'s guarantee; every other step goes through the
+//! exact test.
 
 /// Steps per batch.
 pub const LANES: usize = 8;
@@ -354,7 +358,7 @@ mod tests {
                     t[i],
                     bound[i]
                 );
-                let idle = (dx[i] == 0.0 && v.x == 0.0) || (dy[i] == 0.0 && v.y == 0.0);
+                let idle = crate::physics::has_idle_axis(dx[i], dy[i], v);
                 if sure & (1 << i) != 0 && !idle {
                     assert!(
                         t[i] <= goal[i],
