@@ -337,7 +337,11 @@ fn settled(goal: Goal, best: &Best, floor: f32) -> bool {
 /// monotone on the interval).
 ///
 /// Anderson–Björck regula falsi, with a scale-invariant first step while one end is infinite (as if
-/// each time were inversely proportional to its share) and bisection as the safeguard.
+/// each time were inversely proportional to its share) and bisection as the safeguard; after
+/// [`ALPHA_FALSI_STEPS`] it bisects the bit patterns of the ends. It stops only where
+/// |g| ≤ [`ALPHA_TOL`] (then no split of the interval beats the offer by more than that) or
+/// where no float lies between the ends (then both were offered, and nothing lies between):
+/// this is [`time_2d`]'s guarantee, which `time_2d_decide`'s "yes" rests on.
 ///
 /// With [`Goal::AtMost`], returns true once the goal is settled; `later` bounds every offer
 /// the caller may still make after this search, so a "no" may only be given when it too is
