@@ -706,7 +706,9 @@ pub fn time_2d_decide(
         if f <= t {
             // This split arrives in time: a "yes" if it has the margin, else most likely a
             // close "yes", for the exact decision.
-            let sure = f <= proving_split_time(t) && !has_idle_axis(d.x, d.y, v0);
+            // Each axis on its own: a NaN fails the test (f32::max would drop it).
+            let limit = proving_split_time(t);
+            let sure = tx <= limit && ty <= limit && !has_idle_axis(d.x, d.y, v0);
             return sure.then_some(true);
         }
         let (kx, ky) = (x * c, y * s);

@@ -205,17 +205,14 @@ pub fn bound_2d<const AVX: bool>(
         }
         let (x, tx) = axis_floor(dx, vx, m.vmax, m.amax, &c);
         let (y, ty) = axis_floor(dy, vy, m.vmax, m.amax, &s);
-        // The split's own time, where its shares were not raised to the least share.
-        let mut split_time = [0.0; LANES];
+        // The split's own axis times, where its shares were not raised to the least share
+        // (each axis tested on its own, so that a NaN fails).
+        let mut split_x = [0.0; LANES];
         for i in 0..LANES {
             let exact = (c[i] >= MIN_SHARE) & (s[i] >= MIN_SHARE);
-            split_time[i] = if exact {
-                max(tx[i], ty[i])
-            } else {
-                f32::INFINITY
-            };
+            split_x[i] = if exact { tx[i] } else { f32::INFINITY };
         }
-        sure |= within::<AVX>(&split_time, proving);
+        sure |= within::<AVX>(&split_x, proving) & within::<AVX>(&ty, proving);
         // Simple select loops (rather than one loop with many), which vectorize.
         for i in 0..LANES {
             let lo = x[i] >= y[i];
