@@ -30,8 +30,8 @@ use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
 use crate::physics::{
-    has_idle_axis, lower_bound_speed, proving_split_time, time_1d, time_2d, time_2d_at_most,
-    time_2d_decide, time_2d_lower_bound,
+    has_idle_axis, lower_bound_speed, proving_split_time, time_1d, time_2d, time_2d_lower_bound,
+    time_2d_within,
 };
 use rayon::prelude::*;
 
@@ -105,7 +105,7 @@ fn outcomes_on(frame: &Frame, actions: &[Action], speeds: usize, allow_avx2: boo
 }
 
 /// What a worker keeps from direction to direction: the fallback sampling buffers, the line
-/// bounds of each team, and each robot's split hint (see `time_2d_decide`; hints only steer
+/// bounds of each team, and each robot's split hint (see `time_2d_within`; hints only steer
 /// bounds, so which thread saw which robot last changes no answer).
 type Worker = (Fallback, Vec<LineBound>, Vec<LineBound>, Vec<f32>);
 
@@ -202,19 +202,15 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 }
 
 /// Exactly `time_2d_lower_bound(..) <= tk && time_2d(..) <= tk` (the acceptance test of
-/// `physics::intercept`). The split probes (`time_2d_decide`, warm from this robot's last
+/// `physics::intercept`). The split probes (`time_2d_within`, warm from this robot's last
 /// call in `split`) settle most cases first, either way, each a proof of the reference's own
-/// answer, so the order of the tests changes nothing. Physics' early-deciding twin of the α
-/// search settles the rest (the close calls). The lower-bound test comes last: the screens
-/// have already applied it (shrunk), so it almost never fails.
+/// answer, and the α search's early-deciding twin the close calls. The lower-bound test comes
+/// last: the screens have already applied it (shrunk), so it almost never fails.
 #[inline(never)]
 fn reaches_by(r: &super::frame::SweepRobot, p1: Vec2, tk: f32, split: &mut f32) -> bool {
     let (p0, v, vmax, amax) = (r.pos, r.vel, r.vmax, r.amax);
-    let in_time = match time_2d_decide(p0, v, p1, vmax, amax, tk, split) {
-        Some(yes) => yes,
-        None => time_2d_at_most(p0, v, p1, vmax, amax, tk),
-    };
-    in_time && time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
+    time_2d_within(p0, v, p1, vmax, amax, tk, split)
+        && time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -319,7 +315,7 @@ fn scan<const AVX: bool>(
                 let idle = has_idle_axis(dx[j], dy[j], r.vel);
                 let in_time = if sure & (1 << j) != 0 && !idle {
                     // A probe arrived with the margin of time_2d's guarantee: only the
-                    // acceptance test's lower bound is left.
+                    // acceptance test's lower bound is left (inline: a call here costs 1 %).
                     *split = probed[j];
                     time_2d_lower_bound(r.pos, r.vel, p, r.vmax, r.amax) <= tk[j]
                 } else {
@@ -462,8 +458,7 @@ fn search_rest(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> 
         let t_last = (bound - 1) as f32 * dt;
         let mut split = f32::NAN;
         rest_lower_bound(r, last_pos, b.vcap) > t_last
-            || !time_2d_decide(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last, &mut split)
-                .unwrap_or_else(|| time_2d_at_most(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last))
+            || !time_2d_within(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last, &mut split)
     };
     if hopeless {
         return None;

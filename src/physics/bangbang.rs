@@ -575,6 +575,23 @@ pub fn time_2d_at_most(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32, t: f3
     solve_alpha(p1 - p0, v0, vmax, amax, Goal::AtMost(t)).2 <= t
 }
 
+/// Exactly `time_2d(p0, v0, p1, vmax, amax) <= t`, as [`time_2d_at_most`] but with the split
+/// probes of [`time_2d_decide`] first (warm from `hint`, which they update): most calls are
+/// settled there, either way, and only the close ones run the search.
+#[inline]
+pub fn time_2d_within(
+    p0: Vec2,
+    v0: Vec2,
+    p1: Vec2,
+    vmax: f32,
+    amax: f32,
+    t: f32,
+    hint: &mut f32,
+) -> bool {
+    time_2d_decide(p0, v0, p1, vmax, amax, t, hint)
+        .unwrap_or_else(|| time_2d_at_most(p0, v0, p1, vmax, amax, t))
+}
+
 /// A cheap lower bound on [`time_2d`] for pruning: the larger of the 1D times along the line to
 /// the target and across it, with the full acceleration.
 ///
