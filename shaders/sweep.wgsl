@@ -209,6 +209,10 @@ fn cross(
     var c = c0;
     var best = best_in;
     var last = 0;
+    // The previous evaluation (c, g), for the secant while one end is infinite.
+    var has_prev = false;
+    var c_prev = 0.0;
+    var g_prev = 0.0;
     for (var it = 0u; it < ALPHA_MAX_ITER; it++) {
         let s = sqrt(max(1.0 - c * c, 0.0));
         let at = axis_times(d, v, vmax, amax, c, s);
@@ -227,6 +231,12 @@ fn cross(
         if abs(g) <= ALPHA_TOL || !(abs(g) <= F32_MAX) {
             return best;
         }
+        let had_prev = has_prev;
+        let cp = c_prev;
+        let gp = g_prev;
+        has_prev = true;
+        c_prev = c;
+        g_prev = g;
         // Anderson–Björck: the end replaced twice in a row was set last time, so it is finite.
         if (g > 0.0) == (ga > 0.0) {
             if last == 1 && !gb_inf {
@@ -268,13 +278,23 @@ fn cross(
         if !ga_inf && !gb_inf {
             next = a + ga * (b - a) / (ga - gb);
         } else {
-            let kx = tx * c;
-            let ky = ty * s;
-            let den = sqrt(kx * kx + ky * ky);
-            // Rust divides by 0 into NaN, which the bracket test below rejects: same here.
-            next = a;
-            if den > 0.0 {
-                next = kx / den;
+            // The secant through the last two evaluations where it lies inside, else the
+            // scale-invariant step. Rust's NaN or ∞ (no previous evaluation, g = g_prev)
+            // fails its bracket test: skipped here.
+            var secant_inside = false;
+            if had_prev && (g - gp) != 0.0 {
+                next = c - g * (c - cp) / (g - gp);
+                secant_inside = next > lo && next < hi;
+            }
+            if !secant_inside {
+                let kx = tx * c;
+                let ky = ty * s;
+                let den = sqrt(kx * kx + ky * ky);
+                // Rust divides by 0 into NaN, which the bracket test below rejects: same here.
+                next = a;
+                if den > 0.0 {
+                    next = kx / den;
+                }
             }
         }
         if !(next > lo && next < hi) {

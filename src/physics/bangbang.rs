@@ -336,8 +336,11 @@ fn settled(goal: Goal, best: &Best, floor: f32) -> bool {
 /// comes with its axis times (Tx, Ty), which bound every later offer from below (both are
 /// monotone on the interval).
 ///
-/// Anderson–Björck regula falsi, with a scale-invariant first step while one end is infinite (as if
-/// each time were inversely proportional to its share) and bisection as the safeguard; after
+/// Anderson–Björck regula falsi while both ends are finite. While one is infinite (the search
+/// has stayed on one side of the crossing), the secant through the last two evaluations, else
+/// a scale-invariant step (as if each time were inversely proportional to its share); that
+/// step alone converges only linearly for a moving robot (g halves per evaluation), the
+/// secant superlinearly. Bisection is the safeguard; after
 /// [`ALPHA_FALSI_STEPS`] it bisects the bit patterns of the ends. It stops only where
 /// |g| ≤ [`ALPHA_TOL`] (then no split of the interval beats the offer by more than that) or
 /// where no float lies between the ends (then both were offered, and nothing lies between):
@@ -362,6 +365,8 @@ fn cross(
     later: f32,
 ) -> bool {
     let mut last = 0i8;
+    // The previous evaluation (c, g), for the secant; none before the first.
+    let mut prev = (f32::NAN, f32::NAN);
     for step in 0..ALPHA_MAX_ITER {
         let s = (1.0 - c * c).max(0.0).sqrt();
         let (tx, ty) = axis_times(d, v, vmax, amax, c, s);
@@ -370,6 +375,7 @@ fn cross(
         if g.abs() <= ALPHA_TOL || !g.is_finite() {
             return settled(goal, best, later);
         }
+        let (c_prev, g_prev) = std::mem::replace(&mut prev, (c, g));
         // Replace the end with the same sign. When the same end is replaced twice in a row,
         // the stale end's value is scaled (Anderson–Björck: by 1 − g/g_replaced, else by ½ as
         // Illinois does), which needs ≈ 14 % fewer evaluations than Illinois' plain ½.
@@ -406,16 +412,22 @@ fn cross(
             // Bisection of the bit patterns (ordered like the values for floats ≥ 0).
             f32::from_bits(lo.to_bits() + gap / 2)
         } else {
-            let next = if ga.is_finite() && gb.is_finite() {
-                a + ga * (b - a) / (ga - gb)
+            let inside = |x: f32| x > lo && x < hi;
+            if ga.is_finite() && gb.is_finite() {
+                let next = a + ga * (b - a) / (ga - gb);
+                if inside(next) { next } else { 0.5 * (lo + hi) }
             } else {
+                // NaN without a previous evaluation (or with g = g_prev): not inside.
+                let secant = c - g * (c - c_prev) / (g - g_prev);
                 let (kx, ky) = (tx * c, ty * s);
-                kx / (kx * kx + ky * ky).sqrt()
-            };
-            if next > lo && next < hi {
-                next
-            } else {
-                0.5 * (lo + hi)
+                let scaled = kx / (kx * kx + ky * ky).sqrt();
+                if inside(secant) {
+                    secant
+                } else if inside(scaled) {
+                    scaled
+                } else {
+                    0.5 * (lo + hi)
+                }
             }
         };
     }
