@@ -164,24 +164,56 @@ pub fn angle_between(a: Vec2, b: Vec2) -> f32 {
     if a.norm_squared() == 0.0 || b.norm_squared() == 0.0 {
         return 0.0;
     }
-    (a.x * b.y - a.y * b.x).abs().atan2(a.dot(&b))
+    upper_atan2((a.x * b.y - a.y * b.x).abs(), a.dot(&b))
+}
+
+/// atan2(y, x) for y ≥ 0 (not both 0), in [0, π], within 5e-7 rad (2 ulp of π): the octant's ratio in
+/// [0, 1], Cephes' `atanf` on it (reduced by π/4 above tan π/8, a degree-9 odd polynomial),
+/// then the octant's symmetries. Branch-free, and a quarter of libm's `atan2f` instructions:
+/// the features call it a few times per CACOP, thousands of times per sweep.
+#[inline]
+fn upper_atan2(y: f32, x: f32) -> f32 {
+    use std::f32::consts::{FRAC_PI_2, FRAC_PI_4};
+    let ax = x.abs();
+    let steep = y > ax;
+    let (num, den) = if steep { (ax, y) } else { (y, ax) };
+    let r = num / den;
+    // tan(π/8): above it, atan(r) = π/4 + atan((r − 1) / (r + 1)).
+    let reduce = r > 0.414_213_57;
+    let z = if reduce { (r - 1.0) / (r + 1.0) } else { r };
+    let z2 = z * z;
+    let poly = (((8.053_744_5e-2 * z2 - 1.387_768_5e-1) * z2 + 1.997_771_1e-1) * z2 - 3.333_295e-1)
+        * z2
+        * z
+        + z;
+    let t = if reduce { FRAC_PI_4 + poly } else { poly };
+    let t = if steep { FRAC_PI_2 - t } else { t };
+    if x < 0.0 { PI - t } else { t }
 }
 
 /// (open, total): the angle (rad) under which the goal between `posts` is seen from `p`, and how
 /// much of it is not covered by discs of radius `radius` around `blockers` that stand between
 /// `p` and the goal line.
+///
+/// Without trigonometry per blocker: a disc's shadow is the pair of its tangent directions,
+/// clipped to the goal's cone by cross products, and the shadows are sorted and merged by
+/// cross products too (every direction involved lies inside the cone, which spans less than
+/// π). Only the merged shadows' angles need an `atan2` each, and most points have none.
 pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32) -> (f32, f32) {
-    let mid = 0.5 * (posts[0] + posts[1]);
-    let axis = mid - p;
-    // Angles measured from the axis p → goal centre, in its own frame: one atan2 each, and no
-    // wrapping (blockers and posts lie ahead of p).
-    let rel = |v: Vec2| (axis.x * v.y - axis.y * v.x).atan2(axis.dot(&v));
-    let (a, b) = (rel(posts[0] - p), rel(posts[1] - p));
-    let (lo, hi) = (a.min(b), a.max(b));
-    let total = hi - lo;
-    if total <= 0.0 {
+    let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
+    // The cone's edges, counter-clockwise from `e0` to `e1`.
+    let (r0, r1) = (posts[0] - p, posts[1] - p);
+    let (e0, e1) = if cross(r0, r1) >= 0.0 {
+        (r0, r1)
+    } else {
+        (r1, r0)
+    };
+    let total = angle_between(e0, e1);
+    // On the goal line itself (a cone of π) the cross products would not order directions.
+    if !(total > 0.0 && cross(e0, e1) > 0.0) {
         return (0.0, 0.0);
     }
+    let axis = 0.5 * (posts[0] + posts[1]) - p;
     // The goal line's normal, pointing away from p.
     let line = posts[1] - posts[0];
     let normal = Vec2::new(-line.y, line.x).normalize();
@@ -190,67 +222,74 @@ pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32
     } else {
         -normal
     };
-    // A disc that lies wholly outside one of the cone's edges (seen from p, the goal spans
-    // less than π) covers nothing: that test needs no trigonometry, and most blockers fail
-    // it. Kept a little loose, so that a disc it skips would have covered nothing anyway.
-    let (r0, r1) = (posts[0] - p, posts[1] - p);
-    let sgn = (r0.x * r1.y - r0.y * r1.x).signum();
+    // A disc that lies wholly outside one of the cone's edges covers nothing. Kept a little
+    // loose, so that a disc it skips would have covered nothing anyway.
     let (out0, out1) = (
-        -radius * r0.norm() * (1.0 + 1e-3),
-        -radius * r1.norm() * (1.0 + 1e-3),
+        -radius * e0.norm() * (1.0 + 1e-3),
+        -radius * e1.norm() * (1.0 + 1e-3),
     );
-    let outside =
-        |d: Vec2| sgn * (r0.x * d.y - r0.y * d.x) < out0 || sgn * (d.x * r1.y - d.y * r1.x) < out1;
-    // The covered intervals, on the stack for a team's worth of blockers.
-    let mut stack = [(0.0f32, 0.0f32); 16];
+    // The shadows (start and end direction), on the stack for a team's worth of blockers.
+    let mut stack = [(Vec2::zeros(), Vec2::zeros()); 16];
     let mut heap = Vec::new();
     let mut n = 0;
     for &o in blockers {
         let d = o - p;
-        let dist = d.norm();
         // Behind the point (seen from the goal) or beyond the goal line: no block.
         if d.dot(&axis) <= 0.0 || (o - posts[0]).dot(&beyond) > radius {
             continue;
         }
-        if dist <= radius {
+        let dist2 = d.norm_squared();
+        if dist2 <= radius * radius {
             return (0.0, total);
         }
-        if outside(d) {
+        if cross(e0, d) < out0 || cross(d, e1) < out1 {
             continue;
         }
-        let half = (radius / dist).asin();
-        let c = rel(d);
-        let (s, e) = ((c - half).max(lo), (c + half).min(hi));
-        if s < e {
+        // The tangent directions: d turned by ∓ the half angle asin(radius / |d|).
+        let sin = radius / dist2.sqrt();
+        let cos = (1.0 - sin * sin).max(0.0).sqrt();
+        let mut start = Vec2::new(d.x * cos + d.y * sin, d.y * cos - d.x * sin);
+        let mut end = Vec2::new(d.x * cos - d.y * sin, d.y * cos + d.x * sin);
+        if cross(e0, start) < 0.0 {
+            start = e0;
+        }
+        if cross(end, e1) < 0.0 {
+            end = e1;
+        }
+        if cross(start, end) > 0.0 {
             if n < stack.len() {
-                stack[n] = (s, e);
+                stack[n] = (start, end);
             } else {
-                heap.push((s, e));
+                heap.push((start, end));
             }
             n += 1;
         }
     }
-    let covered = if n <= stack.len() {
+    let shadows = if n <= stack.len() {
         &mut stack[..n]
     } else {
         heap.extend_from_slice(&stack);
         &mut heap[..]
     };
-    covered.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+    // By start direction: `a` before `b` when b lies counter-clockwise of a.
+    shadows.sort_unstable_by(|a, b| 0.0f32.total_cmp(&cross(a.0, b.0)));
     let mut blocked = 0.0;
-    let mut cur: Option<(f32, f32)> = None;
-    for &(s, e) in covered.iter() {
+    let mut cur: Option<(Vec2, Vec2)> = None;
+    for &(s, e) in shadows.iter() {
         cur = match cur {
-            Some((cs, ce)) if s <= ce => Some((cs, ce.max(e))),
+            // Starts before the current shadow ends: extend it to the later end.
+            Some((cs, ce)) if cross(s, ce) >= 0.0 => {
+                Some((cs, if cross(ce, e) > 0.0 { e } else { ce }))
+            }
             Some((cs, ce)) => {
-                blocked += ce - cs;
+                blocked += angle_between(cs, ce);
                 Some((s, e))
             }
             None => Some((s, e)),
         };
     }
     if let Some((cs, ce)) = cur {
-        blocked += ce - cs;
+        blocked += angle_between(cs, ce);
     }
     ((total - blocked).max(0.0), total)
 }
@@ -372,6 +411,24 @@ mod tests {
                 "p {p:?} open {open} rays {want}"
             );
         }
+    }
+
+    /// The polynomial atan2 is within 5e-7 rad (2 ulp of π) of libm's over the whole upper half plane,
+    /// its axes and octant boundaries included.
+    #[test]
+    fn upper_atan2_matches_libm() {
+        let mut worst = 0.0f32;
+        for i in 0..=200_000 {
+            let a = PI * i as f32 / 200_000.0;
+            for r in [1e-3f32, 0.7, 1.0, 25.0] {
+                let (y, x) = ((r * a.sin()).max(0.0), r * a.cos());
+                worst = worst.max((upper_atan2(y, x) - y.atan2(x)).abs());
+            }
+        }
+        assert!(worst <= 5e-7, "worst {worst}");
+        assert_eq!(upper_atan2(0.0, 1.0), 0.0);
+        assert_eq!(upper_atan2(0.0, -1.0), PI);
+        assert!((upper_atan2(1.0, 0.0) - PI / 2.0).abs() <= 1e-7);
     }
 
     #[test]
