@@ -78,6 +78,7 @@ fn outcomes_on(frame: &Frame, actions: &[Action], speeds: usize, allow_avx2: boo
     let mut out = vec![Outcome::default(); actions.len()];
     let speeds = speeds.max(1);
     let paths = PathTables::new(frame, actions);
+    let lines = LineTables::new(frame, actions, speeds);
     #[cfg(target_arch = "x86_64")]
     let avx2 = allow_avx2 && std::is_x86_feature_detected!("avx2");
     #[cfg(not(target_arch = "x86_64"))]
@@ -88,38 +89,82 @@ fn outcomes_on(frame: &Frame, actions: &[Action], speeds: usize, allow_avx2: boo
         .for_each_init(
             || -> Worker {
                 let splits = vec![f32::NAN; frame.robots.len()];
-                (Fallback::default(), Vec::new(), Vec::new(), splits)
+                (Fallback::default(), splits)
             },
             |state, (chunk, (out, acts))| {
                 let first = chunk * speeds;
+                let line = lines.of_chunk(chunk);
                 #[cfg(target_arch = "x86_64")]
                 if avx2 {
                     // SAFETY: the CPU has AVX2 (checked above).
-                    unsafe { direction_avx2(frame, &paths, first, acts, out, state) };
+                    unsafe { direction_avx2(frame, &paths, line, first, acts, out, state) };
                     return;
                 }
-                direction_plain(frame, &paths, first, acts, out, state);
+                direction_plain(frame, &paths, line, first, acts, out, state);
             },
         );
     out
 }
 
-/// What a worker keeps from direction to direction: the fallback sampling buffers, the line
-/// bounds of each team, and each robot's split hint (see `time_2d_within`; hints only steer
-/// bounds, so which thread saw which robot last changes no answer).
-type Worker = (Fallback, Vec<LineBound>, Vec<LineBound>, Vec<f32>);
+/// What a worker keeps from direction to direction: the fallback sampling buffers and each
+/// robot's split hint (see `time_2d_within`; hints only steer bounds, so which thread saw
+/// which robot last changes no answer).
+type Worker = (Fallback, Vec<f32>);
+
+/// The line bounds of one kick direction, per team (ours, theirs), each sorted by (k_min, id).
+type Lines = (Vec<LineBound>, Vec<LineBound>);
+
+/// The line bounds of every distinct kick direction, made once: the kick modes share the
+/// grid's directions, and a direction's bounds do not depend on the mode or the speed.
+struct LineTables {
+    lines: Vec<Lines>,
+    /// Per chunk of `speeds` actions: index into `lines`.
+    of_chunk: Vec<usize>,
+}
+
+impl LineTables {
+    fn new(frame: &Frame, actions: &[Action], speeds: usize) -> Self {
+        let mut index: rustc_hash::FxHashMap<(u32, u32), usize> = Default::default();
+        let mut dirs = Vec::new();
+        let of_chunk = actions
+            .chunks(speeds)
+            .map(|c| {
+                let u = c[0].dir;
+                *index
+                    .entry((u.x.to_bits(), u.y.to_bits()))
+                    .or_insert_with(|| {
+                        dirs.push(u);
+                        dirs.len() - 1
+                    })
+            })
+            .collect();
+        let lines = dirs
+            .par_iter()
+            .map(|&u| {
+                let mut lines = (Vec::new(), Vec::new());
+                line_bounds(frame, u, &mut lines.0, &mut lines.1);
+                lines
+            })
+            .collect();
+        Self { lines, of_chunk }
+    }
+
+    fn of_chunk(&self, chunk: usize) -> &Lines {
+        &self.lines[self.of_chunk[chunk]]
+    }
+}
 
 /// The outcomes of one direction's actions (`acts`, the first at grid index `first`).
 #[inline(always)]
 fn direction<const AVX: bool>(
     frame: &Frame,
     paths: &PathTables,
+    (ours, theirs): &Lines,
     first: usize,
     acts: &[Action],
     out: &mut [Outcome],
-    (fallback, ours, theirs, splits): &mut Worker,
+    (fallback, splits): &mut Worker,
 ) {
-    line_bounds(frame, acts[0].dir, ours, theirs);
     let (mut hint_ours, mut hint_theirs) = (None, None);
     for (j, (o, a)) in out.iter_mut().zip(acts).enumerate() {
         let path = paths.path(frame, first + j, a, fallback);
@@ -135,12 +180,13 @@ fn direction<const AVX: bool>(
 fn direction_plain(
     frame: &Frame,
     paths: &PathTables,
+    lines: &Lines,
     first: usize,
     acts: &[Action],
     out: &mut [Outcome],
     worker: &mut Worker,
 ) {
-    direction::<false>(frame, paths, first, acts, out, worker)
+    direction::<false>(frame, paths, lines, first, acts, out, worker)
 }
 
 /// [`direction`] compiled for AVX2, so that the batch bounds ([`lanes`]) run 8 lanes wide.
@@ -151,12 +197,13 @@ fn direction_plain(
 fn direction_avx2(
     frame: &Frame,
     paths: &PathTables,
+    lines: &Lines,
     first: usize,
     acts: &[Action],
     out: &mut [Outcome],
     worker: &mut Worker,
 ) {
-    direction::<true>(frame, paths, first, acts, out, worker)
+    direction::<true>(frame, paths, lines, first, acts, out, worker)
 }
 
 /// The line bounds of every robot for direction `u`, per team, sorted by (k_min, id).

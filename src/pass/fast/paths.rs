@@ -53,6 +53,8 @@ struct Table {
 /// Every action's table.
 pub struct PathTables {
     tables: Vec<Table>,
+    /// Per action (grid order): its ball, made once (the keys need it, and so do the paths).
+    balls: Vec<Ball>,
     /// Per action (grid order): index into `tables`.
     of_action: Vec<u32>,
     /// False when Δt is unusable: every action is sampled by [`Frame::sample`].
@@ -141,7 +143,7 @@ pub struct Path<'a> {
 
 enum Source<'a> {
     Table {
-        ball: Ball,
+        ball: &'a Ball,
         first: usize,
         dist: &'a [f32],
         dt: f32,
@@ -221,6 +223,7 @@ impl PathTables {
         if !usable {
             return Self {
                 tables,
+                balls: Vec::new(),
                 of_action,
                 usable,
             };
@@ -230,10 +233,8 @@ impl PathTables {
         // Keys in parallel, tables numbered by first appearance, then built in parallel: each
         // is made by the first action with its key (whose along-line distances it holds
         // exactly), so the tables do not depend on the number of threads.
-        let keys: Vec<Key> = actions
-            .par_iter()
-            .map(|a| ball_of(frame, a).key(a))
-            .collect();
+        let balls: Vec<Ball> = actions.par_iter().map(|a| ball_of(frame, a)).collect();
+        let keys: Vec<Key> = balls.iter().zip(actions).map(|(b, a)| b.key(a)).collect();
         // A fast hasher: the keys are our own floats' bits, and this loop is serial.
         let mut number: FxHashMap<Key, u32> = FxHashMap::default();
         let mut makers = Vec::new();
@@ -246,13 +247,11 @@ impl PathTables {
         }
         tables = makers
             .par_iter()
-            .map(|&i| {
-                let a = &actions[i];
-                Self::table(frame, a, &ball_of(frame, a), reach)
-            })
+            .map(|&i| Self::table(frame, &actions[i], &balls[i], reach))
             .collect();
         Self {
             tables,
+            balls,
             of_action,
             usable,
         }
@@ -311,7 +310,7 @@ impl PathTables {
     ) -> Path<'a> {
         if self.usable {
             let table = &self.tables[self.of_action[index] as usize];
-            let ball = ball_of(frame, a);
+            let ball = &self.balls[index];
             let len = table.dist.len();
             // Samples up to k0 are surely inside; test the rest one by one.
             let safe = safe_reach(frame, a.dir, SAFE_MARGIN);
