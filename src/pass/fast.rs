@@ -31,7 +31,7 @@ use super::scene::Team;
 use crate::geometry::Vec2;
 use crate::physics::{
     has_idle_axis, lower_bound_speed, proving_split_time, time_1d, time_2d, time_2d_lower_bound,
-    time_2d_within,
+    time_2d_lower_bound_capped, time_2d_within,
 };
 use rayon::prelude::*;
 
@@ -364,7 +364,7 @@ fn scan<const AVX: bool>(
                     // A probe arrived with the margin of time_2d's guarantee: only the
                     // acceptance test's lower bound is left (inline: a call here costs 1 %).
                     *split = probed[j];
-                    time_2d_lower_bound(r.pos, r.vel, p, r.vmax, r.amax) <= tk[j]
+                    time_2d_lower_bound_capped(r.pos, r.vel, p, mover.v_bound, r.amax) <= tk[j]
                 } else {
                     reaches_by(r, p, tk[j], split)
                 };

@@ -614,6 +614,13 @@ pub fn time_2d_within(
 /// never exceeds [`time_2d`].
 #[inline]
 pub fn time_2d_lower_bound(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> f32 {
+    time_2d_lower_bound_capped(p0, v0, p1, lower_bound_speed(v0, vmax), amax)
+}
+
+/// [`time_2d_lower_bound`] with its speed cap given (`lower_bound_speed(v0, vmax)`, which a
+/// caller testing many targets of one robot computes once): the same value, bit for bit.
+#[inline]
+pub fn time_2d_lower_bound_capped(p0: Vec2, v0: Vec2, p1: Vec2, v_bound: f32, amax: f32) -> f32 {
     let d = p1 - p0;
     let dist = d.norm();
     let (v_along, v_across) = if dist > 0.0 {
@@ -622,7 +629,6 @@ pub fn time_2d_lower_bound(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -
     } else {
         (0.0, v0.norm())
     };
-    let v_bound = lower_bound_speed(v0, vmax);
     let along = time_1d(dist, v_along, v_bound, amax);
     let across = time_1d(0.0, v_across, v_bound, amax);
     along.max(across) * (1.0 - 1e-5)
