@@ -40,6 +40,8 @@ pub struct Frame {
     pub field: Field,
     pub bounds: FieldBounds,
     pub ball: BallParams,
+    /// `ball.chip.launch()`, once per frame: every chip of the sweep needs it.
+    pub chip_launch: (f32, f32),
     pub dt: f32,
     pub robot_height: f32,
     /// The margin in whole steps: an opponent must need at least this many more steps.
@@ -122,6 +124,7 @@ impl Frame {
                 half_width: field.half_width,
             },
             ball: config.ball_params(),
+            chip_launch: config.ball_params().chip.launch(),
             dt: config.pass.dt,
             robot_height: config.robot.height,
             margin_steps: margin_steps(config.pass.margin, config.pass.dt),
@@ -148,11 +151,12 @@ impl Frame {
                 action.speed,
                 self.ball.k_switch * action.speed,
             )),
-            KickMode::Chip => KickedBall::Chip(ChipBall::kicked(
+            KickMode::Chip => KickedBall::Chip(ChipBall::kicked_with(
                 &self.ball,
                 self.origin,
                 action.dir,
                 action.speed,
+                self.chip_launch,
             )),
         }
     }

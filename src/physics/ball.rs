@@ -46,6 +46,14 @@ pub struct ChipParams {
     pub gravity: f32,
 }
 
+impl ChipParams {
+    /// (cos, sin) of the chip angle: a kick's horizontal and vertical share of its speed.
+    pub fn launch(&self) -> (f32, f32) {
+        let angle = self.angle_deg.to_radians();
+        (angle.cos(), angle.sin())
+    }
+}
+
 impl Default for BallParams {
     fn default() -> Self {
         Self {
@@ -356,10 +364,21 @@ pub struct ChipBall {
 impl ChipBall {
     /// A ball chipped from `p0` along the unit vector `dir` with `speed` along the chip angle.
     pub fn kicked(params: &BallParams, p0: Vec2, dir: Vec2, speed: f32) -> Self {
+        Self::kicked_with(params, p0, dir, speed, params.chip.launch())
+    }
+
+    /// [`Self::kicked`] with the chip angle's (cos, sin) given ([`ChipParams::launch`]): the
+    /// same ball, bit for bit, without the trigonometry, for callers that kick many balls.
+    pub fn kicked_with(
+        params: &BallParams,
+        p0: Vec2,
+        dir: Vec2,
+        speed: f32,
+        (cos, sin): (f32, f32),
+    ) -> Self {
         let c = &params.chip;
         let g = c.gravity;
-        let angle = c.angle_deg.to_radians();
-        let (mut vxy, mut vz) = (speed * angle.cos(), speed * angle.sin());
+        let (mut vxy, mut vz) = (speed * cos, speed * sin);
         let mut ball = Self {
             dir,
             gravity: g,

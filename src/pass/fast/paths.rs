@@ -87,7 +87,8 @@ fn ball_of(frame: &Frame, a: &Action) -> Ball {
             }
         }
         KickMode::Chip => {
-            let c = ChipBall::kicked(&frame.ball, frame.origin, a.dir, a.speed);
+            let c =
+                ChipBall::kicked_with(&frame.ball, frame.origin, a.dir, a.speed, frame.chip_launch);
             Ball {
                 roll: *c.roll(),
                 t0: c.roll_start_time(),
