@@ -196,9 +196,9 @@ fn upper_atan2(y: f32, x: f32) -> f32 {
 /// `p` and the goal line.
 ///
 /// Without trigonometry per blocker: a disc's shadow is the pair of its tangent directions,
-/// clipped to the goal's cone by cross products, and the shadows are sorted and merged by
-/// cross products too (every direction involved lies inside the cone, which spans less than
-/// π). Only the merged shadows' angles need an `atan2` each, and most points have none.
+/// clipped to the goal's cone by cross products, sorted by a pseudo-angle of their start and
+/// merged by cross products (every direction involved lies inside the cone, which spans less
+/// than π). Only the merged shadows' angles need an `atan2` each, and most points have none.
 pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32) -> (f32, f32) {
     let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
     // The cone's edges, counter-clockwise from `e0` to `e1`.
@@ -228,8 +228,17 @@ pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32
         -radius * e0.norm() * (1.0 + 1e-3),
         -radius * e1.norm() * (1.0 + 1e-3),
     );
-    // The shadows (start and end direction), on the stack for a team's worth of blockers.
-    let mut stack = [(Vec2::zeros(), Vec2::zeros()); 16];
+    // A key that grows with the angle from e0 over [0, π] (for directions counter-clockwise
+    // of it): a total order to sort by, where comparing directions by cross products would
+    // only be one up to rounding.
+    let pseudo_angle = |v: Vec2| {
+        let (x, y) = (e0.dot(&v), cross(e0, v).max(0.0));
+        let r = y / (x.abs() + y).max(f32::MIN_POSITIVE);
+        if x >= 0.0 { r } else { 2.0 - r }
+    };
+    // The shadows (sort key, start and end direction), on the stack for a team's worth of
+    // blockers.
+    let mut stack = [(0.0, Vec2::zeros(), Vec2::zeros()); 16];
     let mut heap = Vec::new();
     let mut n = 0;
     for &o in blockers {
@@ -258,9 +267,9 @@ pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32
         }
         if cross(start, end) > 0.0 {
             if n < stack.len() {
-                stack[n] = (start, end);
+                stack[n] = (pseudo_angle(start), start, end);
             } else {
-                heap.push((start, end));
+                heap.push((pseudo_angle(start), start, end));
             }
             n += 1;
         }
@@ -272,10 +281,10 @@ pub fn open_goal_angle(p: Vec2, posts: [Vec2; 2], blockers: &[Vec2], radius: f32
         &mut heap[..]
     };
     // By start direction: `a` before `b` when b lies counter-clockwise of a.
-    shadows.sort_unstable_by(|a, b| 0.0f32.total_cmp(&cross(a.0, b.0)));
+    shadows.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     let mut blocked = 0.0;
     let mut cur: Option<(Vec2, Vec2)> = None;
-    for &(s, e) in shadows.iter() {
+    for &(_, s, e) in shadows.iter() {
         cur = match cur {
             // Starts before the current shadow ends: extend it to the later end.
             Some((cs, ce)) if cross(s, ce) >= 0.0 => {

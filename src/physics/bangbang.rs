@@ -419,14 +419,16 @@ fn cross(
             } else {
                 // NaN without a previous evaluation (or with g = g_prev): not inside.
                 let secant = c - g * (c - c_prev) / (g - g_prev);
-                let (kx, ky) = (tx * c, ty * s);
-                let scaled = kx / (kx * kx + ky * ky).sqrt();
                 if inside(secant) {
                     secant
-                } else if inside(scaled) {
-                    scaled
                 } else {
-                    0.5 * (lo + hi)
+                    let (kx, ky) = (tx * c, ty * s);
+                    let scaled = kx / (kx * kx + ky * ky).sqrt();
+                    if inside(scaled) {
+                        scaled
+                    } else {
+                        0.5 * (lo + hi)
+                    }
                 }
             }
         };
