@@ -30,7 +30,7 @@ use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
 use crate::physics::{
-    has_idle_axis, lower_bound_speed, proving_split_time, time_1d, time_2d, time_2d_lower_bound,
+    has_idle_axis, lower_bound_speed, proving_split_time, time_1d, time_2d,
     time_2d_lower_bound_capped, time_2d_within,
 };
 use rayon::prelude::*;
@@ -252,12 +252,19 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
 /// `physics::intercept`). The split probes (`time_2d_within`, warm from this robot's last
 /// call in `split`) settle most cases first, either way, each a proof of the reference's own
 /// answer, and the α search's early-deciding twin the close calls. The lower-bound test comes
-/// last: the screens have already applied it (shrunk), so it almost never fails.
+/// last: the screens have already applied it (shrunk), so it almost never fails. `v_bound` is
+/// the robot's `lower_bound_speed`, computed once per batch.
 #[inline(never)]
-fn reaches_by(r: &super::frame::SweepRobot, p1: Vec2, tk: f32, split: &mut f32) -> bool {
+fn reaches_by(
+    r: &super::frame::SweepRobot,
+    p1: Vec2,
+    tk: f32,
+    v_bound: f32,
+    split: &mut f32,
+) -> bool {
     let (p0, v, vmax, amax) = (r.pos, r.vel, r.vmax, r.amax);
     time_2d_within(p0, v, p1, vmax, amax, tk, split)
-        && time_2d_lower_bound(p0, v, p1, vmax, amax) <= tk
+        && time_2d_lower_bound_capped(p0, v, p1, v_bound, amax) <= tk
 }
 
 /// A valid lower bound (shrunk) on `time_2d` from robot `r` to `p`: the 1D time along the
@@ -366,7 +373,7 @@ fn scan<const AVX: bool>(
                     *split = probed[j];
                     time_2d_lower_bound_capped(r.pos, r.vel, p, mover.v_bound, r.amax) <= tk[j]
                 } else {
-                    reaches_by(r, p, tk[j], split)
+                    reaches_by(r, p, tk[j], mover.v_bound, split)
                 };
                 if in_time {
                     return Some(Hit {

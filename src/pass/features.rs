@@ -167,10 +167,11 @@ pub fn angle_between(a: Vec2, b: Vec2) -> f32 {
     upper_atan2((a.x * b.y - a.y * b.x).abs(), a.dot(&b))
 }
 
-/// atan2(y, x) for y ≥ 0 (not both 0), in [0, π], within 5e-7 rad (2 ulp of π): the octant's ratio in
-/// [0, 1], Cephes' `atanf` on it (reduced by π/4 above tan π/8, a degree-9 odd polynomial),
-/// then the octant's symmetries. Branch-free, and a quarter of libm's `atan2f` instructions:
-/// the features call it a few times per CACOP, thousands of times per sweep.
+/// atan2(y, x) for y ≥ 0 (not both 0), in [0, π], within 5e-7 rad (2 ulp of π): the
+/// octant's ratio in [0, 1], Cephes' `atanf` on it (reduced by π/4 above tan π/8, a degree-9
+/// odd polynomial), then the octant's symmetries. A few dozen instructions where libm's
+/// `atan2f` took ≈ 130 here: the features call it a few times per CACOP, thousands of times
+/// per sweep.
 #[inline]
 fn upper_atan2(y: f32, x: f32) -> f32 {
     use std::f32::consts::{FRAC_PI_2, FRAC_PI_4};
@@ -422,8 +423,8 @@ mod tests {
         }
     }
 
-    /// The polynomial atan2 is within 5e-7 rad (2 ulp of π) of libm's over the whole upper half plane,
-    /// its axes and octant boundaries included.
+    /// The polynomial atan2 is within 5e-7 rad (2 ulp of π) of libm's over the whole upper
+    /// half plane, its axes and octant boundaries included.
     #[test]
     fn upper_atan2_matches_libm() {
         let mut worst = 0.0f32;

@@ -112,6 +112,7 @@ impl Frame {
         robots.sort_by_key(|r| (r.team != Team::Ours, r.id));
         let n_ours = robots.iter().filter(|r| r.team == Team::Ours).count();
         let field = world.field;
+        let ball = config.ball_params();
         Some(Self {
             origin,
             robots,
@@ -123,8 +124,8 @@ impl Frame {
                 half_length: field.half_length,
                 half_width: field.half_width,
             },
-            ball: config.ball_params(),
-            chip_launch: config.ball_params().chip.launch(),
+            chip_launch: ball.chip.launch(),
+            ball,
             dt: config.pass.dt,
             robot_height: config.robot.height,
             margin_steps: margin_steps(config.pass.margin, config.pass.dt),
