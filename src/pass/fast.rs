@@ -30,8 +30,8 @@ use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
 use crate::physics::{
-    has_idle_axis, lower_bound_speed, proving_split_time, time_1d, time_2d,
-    time_2d_lower_bound_capped, time_2d_within,
+    has_idle_axis, lower_bound_speed, proving_split_time, rest_step, time_1d, time_2d_bounds,
+    time_2d_lower_bound_capped, time_2d_split, time_2d_within,
 };
 use rayon::prelude::*;
 
@@ -88,8 +88,11 @@ fn outcomes_on(frame: &Frame, actions: &[Action], speeds: usize, allow_avx2: boo
         .enumerate()
         .for_each_init(
             || -> Worker {
-                let splits = vec![f32::NAN; frame.robots.len()];
-                (Fallback::default(), splits)
+                let hints = SplitHints {
+                    samples: vec![f32::NAN; frame.robots.len()],
+                    rest: vec![f32::NAN; frame.robots.len()],
+                };
+                (Fallback::default(), hints)
             },
             |state, (chunk, (out, acts))| {
                 let first = chunk * speeds;
@@ -107,9 +110,17 @@ fn outcomes_on(frame: &Frame, actions: &[Action], speeds: usize, allow_avx2: boo
 }
 
 /// What a worker keeps from direction to direction: the fallback sampling buffers and each
-/// robot's split hint (see `time_2d_within`; hints only steer bounds, so which thread saw
-/// which robot last changes no answer).
-type Worker = (Fallback, Vec<f32>);
+/// robot's split hints.
+type Worker = (Fallback, SplitHints);
+
+/// Per robot (frame index), the split (cos α) where its last search ended, for the next one
+/// (see `time_2d_within`): one for the path's samples, one for the ball at rest, whose
+/// targets lie elsewhere. Hints only steer bounds, so which thread saw which robot last
+/// changes no answer.
+struct SplitHints {
+    samples: Vec<f32>,
+    rest: Vec<f32>,
+}
 
 /// The line bounds of one kick direction, per team (ours, theirs), each sorted by (k_min, id).
 type Lines = (Vec<LineBound>, Vec<LineBound>);
@@ -163,14 +174,14 @@ fn direction<const AVX: bool>(
     first: usize,
     acts: &[Action],
     out: &mut [Outcome],
-    (fallback, splits): &mut Worker,
+    (fallback, hints): &mut Worker,
 ) {
     let (mut hint_ours, mut hint_theirs) = (None, None);
     for (j, (o, a)) in out.iter_mut().zip(acts).enumerate() {
         let path = paths.path(frame, first + j, a, fallback);
         *o = Outcome {
-            ours: first_of_team::<AVX>(frame, &path, ours, &mut hint_ours, splits),
-            theirs: first_of_team::<AVX>(frame, &path, theirs, &mut hint_theirs, splits),
+            ours: first_of_team::<AVX>(frame, &path, ours, &mut hint_ours, hints),
+            theirs: first_of_team::<AVX>(frame, &path, theirs, &mut hint_theirs, hints),
         };
     }
 }
@@ -405,7 +416,7 @@ fn first_of_team<const AVX: bool>(
     path: &Path,
     team: &[LineBound],
     hint: &mut Option<usize>,
-    splits: &mut [f32],
+    hints: &mut SplitHints,
 ) -> Option<Hit> {
     if path.n == 0 {
         *hint = None;
@@ -433,9 +444,9 @@ fn first_of_team<const AVX: bool>(
                 }
             }
             let hit = if rest {
-                search_rest(frame, path, b, best)
+                search_rest(frame, path, b, best, &mut hints.rest[b.robot])
             } else {
-                search_samples::<AVX>(frame, path, b, best, &mut splits[b.robot])
+                search_samples::<AVX>(frame, path, b, best, &mut hints.samples[b.robot])
             };
             if let Some(h) = hit {
                 best = Some(h);
@@ -496,35 +507,48 @@ fn search_samples<const AVX: bool>(
 
 /// Robot `b` reaching the ball at rest (the last sample), as `physics::intercept` defines it,
 /// if that beats `best`; for a robot that reaches no sample of the path.
+///
+/// The step is `rest_step` of `time_2d`, which never falls as the time grows: so bounds on
+/// the time that give the same step give the step, and a lower bound whose step already
+/// loses proves the robot loses. The straight line's 1D time, then the split probes of
+/// `time_2d_bounds` (warm from this robot's last rest search, `hint`) settle most robots;
+/// the search itself runs only where they cannot.
 #[inline]
-fn search_rest(frame: &Frame, path: &Path, b: &LineBound, best: Option<Hit>) -> Option<Hit> {
+fn search_rest(
+    frame: &Frame,
+    path: &Path,
+    b: &LineBound,
+    best: Option<Hit>,
+    hint: &mut f32,
+) -> Option<Hit> {
     let bound: u64 = match best {
         Some(h) => h.k as u64 + (b.id < h.id) as u64,
         None => u64::MAX,
     };
     let (n, dt) = (path.n, frame.dt);
+    let k_rest = (n - 1) as u32;
+    let step = |t: f32| rest_step(t, dt, k_rest) as u64;
     let r = &frame.robots[b.robot];
     let last_pos = path.pos(n - 1);
-    // The k below is at least ceil(T/dt); it beats `bound` only if (bound − 1)·dt ≥ T, which
-    // the bounds (the straight line, then the split probes) and then the decision twin settle
-    // before the exact time is needed.
-    let hopeless = bound != u64::MAX && {
-        let t_last = (bound - 1) as f32 * dt;
-        let mut split = f32::NAN;
-        rest_lower_bound(r, last_pos, b.vcap) > t_last
-            || !time_2d_within(r.pos, r.vel, last_pos, r.vmax, r.amax, t_last, &mut split)
-    };
-    if hopeless {
+    if step(rest_lower_bound(r, last_pos, b.vcap)) >= bound {
         return None;
     }
-    let t = time_2d(r.pos, r.vel, last_pos, r.vmax, r.amax);
-    let mut k = ((t / dt).ceil() as u32).max((n - 1) as u32);
-    if (k as f32) * dt < t {
-        k = k.saturating_add(1);
-    }
-    ((k as u64) < bound).then_some(Hit {
+    let settled = time_2d_bounds(r.pos, r.vel, last_pos, r.vmax, r.amax, hint, |lo, hi| {
+        let k = step(lo);
+        k >= bound || k == step(hi)
+    });
+    let k = match settled {
+        Some((lo, _)) if step(lo) >= bound => return None,
+        Some((lo, hi)) if step(lo) == step(hi) => step(lo),
+        _ => {
+            let (t, c) = time_2d_split(r.pos, r.vel, last_pos, r.vmax, r.amax);
+            *hint = c;
+            step(t)
+        }
+    };
+    (k < bound).then_some(Hit {
         id: b.id,
-        k,
+        k: k as u32,
         point: last_pos,
     })
 }

@@ -761,6 +761,112 @@ pub fn time_2d_decide(
     None
 }
 
+/// Bounds lo ≤ [`time_2d`] ≤ hi from split probes (warm from `hint`, which is left at the
+/// probe with the lowest time), refined until `enough(lo, hi)` or [`BOUND_PROBES`] probes:
+/// for a caller that needs only what `time_2d` rounds to (the step of the rest rule), which
+/// loose bounds often settle at a fraction of the search's cost.
+///
+/// The bounds are those of [`time_2d_decide`]: lo is its split bound (shrunk alike), valid for
+/// every robot; hi is the least time that one of the probes proves (see
+/// [`proving_split_time`]), valid only for robots with no idle axis: `None` for the others,
+/// and where a time is NaN. The probes step by the secant through the last two probes on
+/// (Tx − Ty) / (Tx + Ty) (bounded, so that a probe where one axis barely has a share does not
+/// stall it, as Tx − Ty would), else as `time_2d_decide` does; where the next split falls
+/// outside the bracket, its middle.
+#[inline]
+pub fn time_2d_bounds(
+    p0: Vec2,
+    v0: Vec2,
+    p1: Vec2,
+    vmax: f32,
+    amax: f32,
+    hint: &mut f32,
+    mut enough: impl FnMut(f32, f32) -> bool,
+) -> Option<(f32, f32)> {
+    let d = p1 - p0;
+    if has_idle_axis(d.x, d.y, v0) {
+        return None;
+    }
+    let mut c = if hint.is_nan() {
+        braking_seed(d, v0, amax)
+    } else {
+        *hint
+    };
+    c = c.clamp(1e-4, 1.0 - 1e-6);
+    // The bracket as in `time_2d_decide`.
+    let (mut c_lo, mut x_lo, mut y_lo) = (0.0f32, f32::INFINITY, f32::NEG_INFINITY);
+    let (mut c_hi, mut x_hi, mut y_hi) = (1.0f32, f32::NEG_INFINITY, f32::INFINITY);
+    let mut s = (1.0 - c * c).max(0.0).sqrt();
+    let (mut lo, mut up) = (0.0f32, f32::INFINITY);
+    let mut prev = (f32::NAN, f32::NAN);
+    for _ in 0..BOUND_PROBES {
+        let (tx, x) = axis_probe(d.x, v0.x, vmax, amax, c);
+        let (ty, y) = axis_probe(d.y, v0.y, vmax, amax, s);
+        if x.is_nan() || y.is_nan() || tx.is_nan() || ty.is_nan() {
+            return None;
+        }
+        if tx.max(ty) < up {
+            up = tx.max(ty);
+            *hint = c;
+        }
+        if x >= y {
+            (c_lo, x_lo, y_lo) = (c, x, y);
+        } else {
+            (c_hi, x_hi, y_hi) = (c, x, y);
+        }
+        let floor = x_lo.min(y_hi).min(x_hi.max(y_lo));
+        lo = lo.max(floor * (1.0 - 1e-4) - 1e-4);
+        if enough(lo, proven_time(up)) {
+            break;
+        }
+        // The secant (NaN without a previous probe: not inside). (A secant of ln(Tx / Ty)
+        // over ln(c / s), exact where the times are powers of the shares, needs fewer probes
+        // from a bad hint but costs more than it saves from the sweep's hints.)
+        let g = (tx - ty) / (tx + ty);
+        let (c_prev, g_prev) = std::mem::replace(&mut prev, (c, g));
+        let secant = c - g * (c - c_prev) / (g - g_prev);
+        let next = if secant > c_lo && secant < c_hi {
+            secant
+        } else {
+            let (kx, ky) = (x * c, y * s);
+            kx / (kx * kx + ky * ky).sqrt()
+        };
+        c = if next > c_lo && next < c_hi {
+            next
+        } else {
+            0.5 * (c_lo + c_hi)
+        };
+        s = (1.0 - c * c).max(0.0).sqrt();
+    }
+    Some((lo, proven_time(up)))
+}
+
+/// Probes of [`time_2d_bounds`] at most.
+pub const BOUND_PROBES: usize = 6;
+
+/// The least time t with `proving_split_time(t) >= f`: what a split probe of time `f` proves
+/// `time_2d` to be at most (∞ for ∞).
+#[inline]
+fn proven_time(f: f32) -> f32 {
+    if !f.is_finite() {
+        return f32::INFINITY;
+    }
+    // 1 / (1 − 2e-5) rounded up a little; rounding may still leave it a float or two short.
+    let mut t = (f + ALPHA_TOL + 2e-5) * (1.0 + 2.0001e-5);
+    while proving_split_time(t) < f {
+        t = t.next_up();
+    }
+    t
+}
+
+/// [`time_2d`] and the cos α of its split: the same search, for callers that keep the split
+/// as the next search's hint.
+#[inline]
+pub fn time_2d_split(p0: Vec2, v0: Vec2, p1: Vec2, vmax: f32, amax: f32) -> (f32, f32) {
+    let (c, _, t) = solve_alpha(p1 - p0, v0, vmax, amax, Goal::Optimum);
+    (t, c)
+}
+
 /// The longest time of a split (a float c in (0, 1), with s = sqrt(max(1 − c², 0)) computed
 /// as the α search does) that proves `time_2d(..) <= t` for a robot with no idle axis (see
 /// [`time_2d_decide`]): t less [`ALPHA_TOL`], less 2e-5 (relative and absolute) for rounding.
@@ -998,6 +1104,48 @@ mod tests {
             }
         }
         println!("worst (time_2d - split time) / ALPHA_TOL: {worst}");
+    }
+
+    /// `time_2d_bounds` brackets `time_2d` whatever the hint (the seed, a random split, the
+    /// ends), and its bounds close in on a goal of 2 ms in most cases.
+    #[test]
+    fn time_2d_bounds_bracket_time_2d() {
+        let mut r = uniform(0xb0_0d5);
+        let (vmax, amax) = (3.0, 4.5);
+        let (mut narrow, mut total, mut none) = ([0u32; 4], [0u32; 4], 0);
+        let mut seeded = (0u32, 0u32);
+        for case in 0..40_000 {
+            let scale = [0.05, 1.0, 12.0][case % 3];
+            let d = Vec2::new(r(-scale, scale), r(-scale, scale));
+            let speed = [0.0, 1.0, 4.0, 6.0][case % 4];
+            let v = Vec2::new(r(-speed, speed), r(-speed, speed));
+            let p0 = Vec2::new(r(-6.0, 6.0), r(-4.5, 4.5));
+            let t = time_2d(p0, v, p0 + d, vmax, amax);
+            let mut hint = [f32::NAN, r(0.0, 1.0), 0.0, 1.0][case / 4 % 4];
+            let Some((lo, hi)) = time_2d_bounds(p0, v, p0 + d, vmax, amax, &mut hint, |lo, hi| {
+                hi - lo < 2e-3
+            }) else {
+                none += 1;
+                continue;
+            };
+            assert!(lo <= t && t <= hi, "d {d:?} v {v:?}: {lo} {t} {hi}");
+            assert!(hint > 0.0 && hint < 1.0, "hint {hint}");
+            total[case % 4] += 1;
+            narrow[case % 4] += (hi - lo < 2e-3) as u32;
+            if case / 4 % 4 == 0 {
+                seeded.0 += (hi - lo < 2e-3) as u32;
+                seeded.1 += 1;
+            }
+        }
+        println!(
+            "bounds within 2 ms, by speed 0, 1, 4, 6 m/s: {narrow:?} of {total:?}; seeded {seeded:?}"
+        );
+        // From the α search's own seed most are settled, and from any hint many.
+        assert!(seeded.0 * 100 > seeded.1 * 85, "{seeded:?}");
+        for (n, t) in narrow.iter().zip(total) {
+            assert!(n * 2 > t, "{narrow:?} of {total:?}");
+        }
+        assert!(none < 100, "{none}");
     }
 
     #[test]

@@ -164,17 +164,39 @@ pub fn intercept(
         return None;
     }
     let t = time_2d(robot_pos, robot_vel, last.pos, vmax, amax);
-    let k_rest = (samples.len() - 1) as u32;
-    // `as` saturates, so a zero dt gives u32::MAX rather than a panic.
-    let mut k = ((t / dt).ceil() as u32).max(k_rest);
-    if (k as f32) * dt < t {
-        k = k.saturating_add(1);
-    }
+    let k = rest_step(t, dt, (samples.len() - 1) as u32);
     Some(Interception {
         k,
         time: k as f32 * dt,
         point: last.pos,
     })
+}
+
+/// The step at which a robot that needs `t` to reach the ball at rest gets it: the first step
+/// k (at least `k_rest`, the rest sample's) with k·dt ≥ t, as [`intercept`] computes it. Never
+/// falls as `t` grows (the division and `ceil` are monotone, and so is the correction), so
+/// bounds on `t` that give the same step give the step of every `t` between them.
+#[inline]
+pub fn rest_step(t: f32, dt: f32, k_rest: u32) -> u32 {
+    // `as` saturates, so a zero dt gives u32::MAX rather than a panic.
+    let mut k = ceil_u32(t / dt).max(k_rest);
+    if (k as f32) * dt < t {
+        k = k.saturating_add(1);
+    }
+    k
+}
+
+/// `x.ceil() as u32` (saturating, NaN to 0) without `ceil`, which is a library call on
+/// x86-64 CPUs without SSE4.1: the truncation, plus one where it fell short. Exact: below
+/// 2^24 the truncation converts back exactly, and above it every float is an integer.
+#[inline]
+pub fn ceil_u32(x: f32) -> u32 {
+    let t = x as u32;
+    if (t as f32) < x {
+        t.saturating_add(1)
+    } else {
+        t
+    }
 }
 
 #[cfg(test)]
@@ -207,6 +229,39 @@ mod tests {
             intercept(&s, 1.0 / 60.0, far, Vec2::zeros(), 3.0, 4.5),
             None
         );
+    }
+
+    #[test]
+    fn ceil_u32_is_ceil_as_u32() {
+        let mut cases = vec![
+            0.0f32,
+            -0.0,
+            -0.5,
+            -1e30,
+            0.5,
+            1.0,
+            1.0f32.next_up(),
+            1.0f32.next_down(),
+            16_777_215.5,
+            16_777_216.0,
+            16_777_218.0,
+            4_294_967_040.0,
+            4_294_967_296.0,
+            1e30,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            f32::MIN_POSITIVE,
+        ];
+        let mut s = 12_345u32;
+        for _ in 0..100_000 {
+            s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            cases.push(f32::from_bits(s));
+            cases.push((s >> 8) as f32 / 1024.0);
+        }
+        for x in cases {
+            assert_eq!(ceil_u32(x), x.ceil() as u32, "{x:e}");
+        }
     }
 
     #[test]

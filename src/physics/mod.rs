@@ -17,9 +17,9 @@ pub type Vec2 = nalgebra::Vector2<f32>;
 pub use ball::{BallParams, ChipBall, ChipParams, Hop, StraightBall};
 pub use bangbang::{
     RobotLimits, Traj1d, Traj2d, has_idle_axis, lower_bound_speed, proving_split_time, time_1d,
-    time_2d, time_2d_at_most, time_2d_decide, time_2d_lower_bound, time_2d_lower_bound_capped,
-    time_2d_within, time_rotation,
+    time_2d, time_2d_at_most, time_2d_bounds, time_2d_decide, time_2d_lower_bound,
+    time_2d_lower_bound_capped, time_2d_split, time_2d_within, time_rotation,
 };
 pub use intercept::{
-    BallSample, FieldBounds, Interception, intercept, sample_chip, sample_straight,
+    BallSample, FieldBounds, Interception, intercept, rest_step, sample_chip, sample_straight,
 };
