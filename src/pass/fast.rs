@@ -30,8 +30,8 @@ use super::grid::Action;
 use super::scene::Team;
 use crate::geometry::Vec2;
 use crate::physics::{
-    has_idle_axis, lower_bound_speed, proving_split_time, rest_step, time_1d, time_2d_bounds,
-    time_2d_lower_bound_capped, time_2d_split, time_2d_within,
+    ceil_u32, has_idle_axis, lower_bound_speed, proving_split_time, rest_step, time_1d,
+    time_2d_bounds, time_2d_lower_bound_capped, time_2d_split, time_2d_within,
 };
 use rayon::prelude::*;
 
@@ -238,7 +238,7 @@ fn line_bounds(frame: &Frame, u: Vec2, ours: &mut Vec<LineBound>, theirs: &mut V
         let t_along = shrink(time_1d(x_along, v_along, vcap, r.amax));
         let t_line = t_perp.max(t_along);
         let k_min = if t_line > 0.0 {
-            (t_line / frame.dt).ceil().min(u32::MAX as f32) as u32
+            ceil_u32(t_line / frame.dt)
         } else {
             0
         };

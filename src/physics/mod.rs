@@ -21,5 +21,6 @@ pub use bangbang::{
     time_2d_lower_bound_capped, time_2d_split, time_2d_within, time_rotation,
 };
 pub use intercept::{
-    BallSample, FieldBounds, Interception, intercept, rest_step, sample_chip, sample_straight,
+    BallSample, FieldBounds, Interception, ceil_u32, intercept, rest_step, sample_chip,
+    sample_straight,
 };
