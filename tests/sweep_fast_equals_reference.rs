@@ -97,6 +97,13 @@ fn edge_case(seed: u64, field: Field) -> (Scene, &'static str) {
                 Robot::at_rest(s.world.theirs[5].id, ball + Vec2::new(0.0, 1.5), 0.0);
             "robots on axis lines"
         }
+        _ if seed % 16 == 7 => {
+            // Everyone at rest, as in a set play (the bounds then start from an exact seed).
+            for r in s.world.ours.iter_mut().chain(s.world.theirs.iter_mut()) {
+                r.vel = Vec2::zeros();
+            }
+            "every robot at rest"
+        }
         _ => "random",
     };
     s.world.ours.retain(|r| field.contains(r.pos, 0.5));
@@ -121,7 +128,7 @@ fn fast_path_equals_reference_on_500_scenes_reduced_grid() {
 fn fast_path_equals_reference_on_full_grid() {
     let c = Config::default();
     let grid = ActionGrid::from_config(&c);
-    for seed in [1000, 1001, 1002, 1005] {
+    for seed in [1000, 1001, 1002, 1005, 1015] {
         let (scene, name) = edge_case(seed, Field::default());
         check(
             &c,

@@ -713,7 +713,8 @@ pub fn time_2d_decide(
     hint: &mut f32,
 ) -> Option<bool> {
     let d = p1 - p0;
-    let mut c = if hint.is_nan() {
+    // For a robot at rest the seed is exact.
+    let mut c = if hint.is_nan() || (v0.x == 0.0 && v0.y == 0.0) {
         braking_seed(d, v0, amax)
     } else {
         *hint
@@ -787,7 +788,8 @@ pub fn time_2d_bounds(
     if has_idle_axis(d.x, d.y, v0) {
         return None;
     }
-    let mut c = if hint.is_nan() {
+    // For a robot at rest the seed is exact.
+    let mut c = if hint.is_nan() || (v0.x == 0.0 && v0.y == 0.0) {
         braking_seed(d, v0, amax)
     } else {
         *hint

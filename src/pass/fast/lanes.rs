@@ -193,9 +193,19 @@ pub fn bound_2d<const AVX: bool>(
         out[i] = max(along[i], across);
     }
     // The split bound, bracketed lane by lane: at c = 0 the x axis has no share, at c = 1
-    // the y axis has none.
+    // the y axis has none. A robot at rest starts from the direction to each target (the α
+    // search's seed, exact for it), any other from `c0`.
     let mut c = splat(c0);
-    let mut s = splat((1.0 - c0 * c0).max(0.0).sqrt());
+    if vx == 0.0 && vy == 0.0 {
+        for i in 0..LANES {
+            let seed = dx[i].abs() / max(dist[i], f32::MIN_POSITIVE);
+            c[i] = seed.clamp(1e-4, 1.0 - 1e-6);
+        }
+    }
+    let mut s = splat(0.0);
+    for i in 0..LANES {
+        s[i] = max(1.0 - c[i] * c[i], 0.0).sqrt();
+    }
     let (mut c_lo, mut x_lo, mut y_lo) = (splat(0.0), splat(f32::INFINITY), splat(0.0));
     let (mut c_hi, mut x_hi, mut y_hi) = (splat(1.0), splat(0.0), splat(f32::INFINITY));
     let mut sure = 0;
