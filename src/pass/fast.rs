@@ -152,7 +152,8 @@ impl LineTables {
         let lines = dirs
             .par_iter()
             .map(|&u| {
-                let mut lines = (Vec::new(), Vec::new());
+                let n = frame.robots.len();
+                let mut lines = (Vec::with_capacity(n), Vec::with_capacity(n));
                 line_bounds(frame, u, &mut lines.0, &mut lines.1);
                 lines
             })
