@@ -713,16 +713,8 @@ pub fn time_2d_decide(
     hint: &mut f32,
 ) -> Option<bool> {
     let d = p1 - p0;
-    // For a robot at rest the seed is exact.
-    let mut c = if hint.is_nan() || (v0.x == 0.0 && v0.y == 0.0) {
-        braking_seed(d, v0, amax)
-    } else {
-        *hint
-    };
-    c = c.clamp(1e-4, 1.0 - 1e-6);
-    // The bracket: at c = 0 the x axis has no share (X = ∞), at c = 1 the y axis has none.
-    let (mut c_lo, mut x_lo, mut y_lo) = (0.0f32, f32::INFINITY, f32::NEG_INFINITY);
-    let (mut c_hi, mut x_hi, mut y_hi) = (1.0f32, f32::NEG_INFINITY, f32::INFINITY);
+    let mut c = first_split(*hint, d, v0, amax);
+    let mut bracket = SplitBracket::new();
     let mut s = (1.0 - c * c).max(0.0).sqrt();
     for _ in 0..SPLIT_PROBES {
         *hint = c;
@@ -731,13 +723,8 @@ pub fn time_2d_decide(
         if x.is_nan() || y.is_nan() {
             return None;
         }
-        if x >= y {
-            (c_lo, x_lo, y_lo) = (c, x, y);
-        } else {
-            (c_hi, x_hi, y_hi) = (c, x, y);
-        }
-        let floor = x_lo.min(y_hi).min(x_hi.max(y_lo));
-        if floor * (1.0 - 1e-4) - 1e-4 > t {
+        bracket.add(c, x, y);
+        if bracket.floor() > t {
             return Some(false);
         }
         let f = tx.max(ty);
@@ -749,17 +736,80 @@ pub fn time_2d_decide(
             let sure = tx <= limit && ty <= limit && !has_idle_axis(d.x, d.y, v0);
             return sure.then_some(true);
         }
-        let (kx, ky) = (x * c, y * s);
-        let norm = (kx * kx + ky * ky).sqrt();
-        let next = kx / norm;
-        c = if next > c_lo && next < c_hi {
-            next
-        } else {
-            0.5 * (c_lo + c_hi)
-        };
+        c = bracket.next(f32::NAN, c, s, x, y);
         s = (1.0 - c * c).max(0.0).sqrt();
     }
     None
+}
+
+/// The first split of a probe sequence: `hint` (NaN for none) or, without one and for a
+/// robot at rest (for which it is exact), the α search's seed; kept off the ends.
+#[inline(always)]
+fn first_split(hint: f32, d: Vec2, v0: Vec2, amax: f32) -> f32 {
+    let c = if hint.is_nan() || (v0.x == 0.0 && v0.y == 0.0) {
+        braking_seed(d, v0, amax)
+    } else {
+        hint
+    };
+    c.clamp(1e-4, 1.0 - 1e-6)
+}
+
+/// The bracket of a probe sequence (see [`time_2d_decide`]): the last probe whose x envelope
+/// is at least its y (below the crossing, `lo`) and the last one where it is not (`hi`), with
+/// their envelopes (X, Y) from [`axis_probe`].
+#[derive(Clone, Copy)]
+struct SplitBracket {
+    lo: (f32, f32, f32),
+    hi: (f32, f32, f32),
+}
+
+impl SplitBracket {
+    /// At c = 0 the x axis has no share (X = ∞), at c = 1 the y axis has none.
+    #[inline(always)]
+    fn new() -> Self {
+        Self {
+            lo: (0.0, f32::INFINITY, f32::NEG_INFINITY),
+            hi: (1.0, f32::NEG_INFINITY, f32::INFINITY),
+        }
+    }
+
+    /// Takes the probe at split `c` with envelopes `x` and `y`.
+    #[inline(always)]
+    fn add(&mut self, c: f32, x: f32, y: f32) {
+        if x >= y {
+            self.lo = (c, x, y);
+        } else {
+            self.hi = (c, x, y);
+        }
+    }
+
+    /// min(X(c_lo), Y(c_hi), max(X(c_hi), Y(c_lo))), shrunk by 1e-4 (relative and absolute
+    /// s): a lower bound on every split's time (see [`time_2d_decide`]).
+    #[inline(always)]
+    fn floor(&self) -> f32 {
+        let ((_, x_lo, y_lo), (_, x_hi, y_hi)) = (self.lo, self.hi);
+        let floor = x_lo.min(y_hi).min(x_hi.max(y_lo));
+        floor * (1.0 - 1e-4) - 1e-4
+    }
+
+    /// The next split after the probe (c, s) with envelopes (x, y): `preferred` where it lies
+    /// inside the bracket (NaN never does), else the step as if each time were inversely
+    /// proportional to its share, else the bracket's middle.
+    #[inline(always)]
+    fn next(&self, preferred: f32, c: f32, s: f32, x: f32, y: f32) -> f32 {
+        let (c_lo, c_hi) = (self.lo.0, self.hi.0);
+        let inside = |v: f32| v > c_lo && v < c_hi;
+        if inside(preferred) {
+            return preferred;
+        }
+        let (kx, ky) = (x * c, y * s);
+        let scaled = kx / (kx * kx + ky * ky).sqrt();
+        if inside(scaled) {
+            scaled
+        } else {
+            0.5 * (c_lo + c_hi)
+        }
+    }
 }
 
 /// Bounds lo ≤ [`time_2d`] ≤ hi from split probes (warm from `hint`, which is left at the
@@ -788,16 +838,8 @@ pub fn time_2d_bounds(
     if has_idle_axis(d.x, d.y, v0) {
         return None;
     }
-    // For a robot at rest the seed is exact.
-    let mut c = if hint.is_nan() || (v0.x == 0.0 && v0.y == 0.0) {
-        braking_seed(d, v0, amax)
-    } else {
-        *hint
-    };
-    c = c.clamp(1e-4, 1.0 - 1e-6);
-    // The bracket as in `time_2d_decide`.
-    let (mut c_lo, mut x_lo, mut y_lo) = (0.0f32, f32::INFINITY, f32::NEG_INFINITY);
-    let (mut c_hi, mut x_hi, mut y_hi) = (1.0f32, f32::NEG_INFINITY, f32::INFINITY);
+    let mut c = first_split(*hint, d, v0, amax);
+    let mut bracket = SplitBracket::new();
     let mut s = (1.0 - c * c).max(0.0).sqrt();
     let (mut lo, mut up) = (0.0f32, f32::INFINITY);
     let mut prev = (f32::NAN, f32::NAN);
@@ -811,13 +853,8 @@ pub fn time_2d_bounds(
             up = tx.max(ty);
             *hint = c;
         }
-        if x >= y {
-            (c_lo, x_lo, y_lo) = (c, x, y);
-        } else {
-            (c_hi, x_hi, y_hi) = (c, x, y);
-        }
-        let floor = x_lo.min(y_hi).min(x_hi.max(y_lo));
-        lo = lo.max(floor * (1.0 - 1e-4) - 1e-4);
+        bracket.add(c, x, y);
+        lo = lo.max(bracket.floor());
         if enough(lo, proven_time(up)) {
             break;
         }
@@ -827,17 +864,7 @@ pub fn time_2d_bounds(
         let g = (tx - ty) / (tx + ty);
         let (c_prev, g_prev) = std::mem::replace(&mut prev, (c, g));
         let secant = c - g * (c - c_prev) / (g - g_prev);
-        let next = if secant > c_lo && secant < c_hi {
-            secant
-        } else {
-            let (kx, ky) = (x * c, y * s);
-            kx / (kx * kx + ky * ky).sqrt()
-        };
-        c = if next > c_lo && next < c_hi {
-            next
-        } else {
-            0.5 * (c_lo + c_hi)
-        };
+        c = bracket.next(secant, c, s, x, y);
         s = (1.0 - c * c).max(0.0).sqrt();
     }
     Some((lo, proven_time(up)))
@@ -1112,7 +1139,7 @@ mod tests {
     /// ends), and its bounds close in on a goal of 2 ms in most cases.
     #[test]
     fn time_2d_bounds_bracket_time_2d() {
-        let mut r = uniform(0xb0_0d5);
+        let mut r = uniform(0xb00d_5eed);
         let (vmax, amax) = (3.0, 4.5);
         let (mut narrow, mut total, mut none) = ([0u32; 4], [0u32; 4], 0);
         let mut seeded = (0u32, 0u32);
