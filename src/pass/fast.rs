@@ -538,9 +538,9 @@ fn search_rest(
         let k = step(lo);
         k >= bound || k == step(hi)
     });
-    let k = match settled {
-        Some((lo, _)) if step(lo) >= bound => return None,
-        Some((lo, hi)) if step(lo) == step(hi) => step(lo),
+    let k = match settled.map(|(lo, hi)| (step(lo), step(hi))) {
+        Some((k_lo, _)) if k_lo >= bound => return None,
+        Some((k_lo, k_hi)) if k_lo == k_hi => k_lo,
         _ => {
             let (t, c) = time_2d_split(r.pos, r.vel, last_pos, r.vmax, r.amax);
             *hint = c;
