@@ -10,7 +10,7 @@ use tikitaka::io::logfile::{LogWriter, MessageType};
 fn vision_capture() -> PathBuf {
     Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/grsim/vision_10s.bin"
+        "/tests/data/grsim/vision_10s.bin"
     ))
     .into()
 }

@@ -11,7 +11,7 @@ use tikitaka::proto::SslWrapperPacket;
 fn data(name: &str) -> std::path::PathBuf {
     Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/grsim/"
+        "/tests/data/grsim/"
     ))
     .join(name)
 }

@@ -24,7 +24,7 @@ fn all_decoders(bytes: &[u8]) {
 fn real_datagram() -> Vec<u8> {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/grsim/geometry.bin"
+        "/tests/data/grsim/geometry.bin"
     );
     CaptureReader::open(std::path::Path::new(path))
         .unwrap()

@@ -19,7 +19,7 @@ async fn replayed_log_is_recorded_at_the_recorded_pace() {
 
     let capture = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/grsim/vision_10s.bin"
+        "/tests/data/grsim/vision_10s.bin"
     );
     let datagrams: Vec<Vec<u8>> = CaptureReader::open(Path::new(capture))
         .unwrap()

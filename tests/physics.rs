@@ -287,7 +287,7 @@ fn grsim_four_metre_per_second_pass() {
     );
 }
 
-/// grSim's recorded ball (shared/data/grsim/vision_10s.json): once rolling, the model predicts
+/// grSim's recorded ball (tests/data/grsim/vision_10s.json): once rolling, the model predicts
 /// where and when it is. Timeline points: t = 1.1 s (-4.748, -2.153) at 2.108 m/s, at rest at
 /// (-1.621, -1.526) by ≈4.1 s; t = 7.5 s (2.52, 2.5) at 1.844 m/s, t = 9.9 s x = 4.932 at 0.197.
 #[test]

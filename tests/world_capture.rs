@@ -10,11 +10,11 @@ use tikitaka::world::{Frame, Tracker, World};
 
 const CAPTURE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../shared/data/grsim/vision_10s.bin"
+    "/tests/data/grsim/vision_10s.bin"
 );
 const TRUTH: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../shared/data/grsim/vision_10s.json"
+    "/tests/data/grsim/vision_10s.json"
 );
 
 /// One merged frame: capture time, first receive time, the world after it.

@@ -1,5 +1,5 @@
 //! The project's raw capture format: datagrams exactly as they arrived, each with its kernel
-//! receive time. No header, little-endian (see `../shared/data/grsim/README.md`):
+//! receive time. No header, little-endian (see `tests/data/grsim/README.md`):
 //!
 //! ```text
 //! record := u64(receive time, ns since epoch) u32(length) u8[length]
