@@ -1,9 +1,12 @@
-//! Full team tick, 11 v 11, sweep included: our AI plays a match against the baseline in the
-//! embedded simulator and every tick of ours is timed. Prints p50 / p99 / max.
+//! Full team tick, 11 v 11, as `run` ticks: our AI plays a match against the baseline in the
+//! embedded simulator and every tick of ours is timed. The sweep runs on its worker thread as
+//! in `run` (`pass.sweep_worker`), outside the tick; the bench waits for it between ticks, as
+//! the live loop waits for the next frame. Prints p50 / p99 / max.
 //!
 //! `cargo bench --bench tick [-- SECONDS]` (default 120 simulated seconds).
 
 use std::time::Instant;
+use tikitaka::ai::Team;
 use tikitaka::ai::sim_team::SimTeam;
 use tikitaka::command::Commands;
 use tikitaka::config::{Config, SweepBackend, TeamColor};
@@ -25,6 +28,9 @@ impl TeamAi for Timed {
         if let Ok(mut m) = self.micros.lock() {
             m.push(t.elapsed().as_micros() as u64);
         }
+        // Live, the worker sweeps while the loop waits for the next frame: stand for that
+        // wait here (untimed), so the result is there on the next tick as it would be live.
+        self.inner.wait_for_sweep();
         c
     }
     fn can_place_ball(&self) -> bool {
@@ -45,7 +51,7 @@ fn main() {
     config.sim.referee.half_seconds = (seconds / 2.0) as f32;
     let micros = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
     let blue = Box::new(Timed {
-        inner: SimTeam::new(TeamColor::Blue, &config),
+        inner: SimTeam::with_team(TeamColor::Blue, &config, "ai", Team::live),
         micros: micros.clone(),
     });
     let yellow = team::create("baseline", TeamColor::Yellow, &config).expect("baseline");

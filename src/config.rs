@@ -100,7 +100,7 @@ pub struct NetworkConfig {
 impl Default for NetworkConfig {
     fn default() -> Self {
         Self {
-            interface: Ipv4Addr::UNSPECIFIED,
+            interface: Ipv4Addr::LOCALHOST,
             vision_group: Ipv4Addr::new(224, 5, 23, 2),
             vision_port: 10006,
             referee_group: Ipv4Addr::new(224, 5, 23, 1),
@@ -334,6 +334,9 @@ pub struct PassConfig {
     pub edge_margin_per_m: f32,
     pub robust_directions: bool,
     pub goalie_receives_in_defense_area: bool,
+    /// In `run`, sweep on a worker thread and use its newest result (the tick never waits);
+    /// false: in the tick, used a tick later, as the embedded simulator always does.
+    pub sweep_worker: bool,
 }
 
 impl Default for PassConfig {
@@ -350,6 +353,7 @@ impl Default for PassConfig {
             edge_margin_per_m: 0.035,
             robust_directions: false,
             goalie_receives_in_defense_area: false,
+            sweep_worker: true,
         }
     }
 }
@@ -424,6 +428,11 @@ pub struct GameConfig {
     pub kickoff_time: f64,
     pub stop_max_speed: f32,
     pub stop_ball_distance: f32,
+    /// No referee packet for this long (s) after one was seen: the live team holds a safe state.
+    pub referee_timeout: f64,
+    /// A command counter that went backwards is believed (a restarted game controller) only
+    /// after the referee kept to it for this long (s); until then the last state holds.
+    pub counter_regress_confirm: f64,
 }
 
 impl Default for GameConfig {
@@ -434,6 +443,8 @@ impl Default for GameConfig {
             kickoff_time: 10.0,
             stop_max_speed: 1.5,
             stop_ball_distance: 0.5,
+            referee_timeout: 2.0,
+            counter_regress_confirm: 1.0,
         }
     }
 }
@@ -1037,6 +1048,11 @@ impl Config {
             (
                 "game.stop_ball_distance",
                 self.game.stop_ball_distance as f64,
+            ),
+            ("game.referee_timeout", self.game.referee_timeout),
+            (
+                "game.counter_regress_confirm",
+                self.game.counter_regress_confirm,
             ),
         ] {
             check(

@@ -31,11 +31,21 @@ enum Command {
         /// Our colour, overriding `team.color`.
         #[arg(long)]
         color: Option<tikitaka::config::TeamColor>,
+        /// Interface to join vision and referee on [config: network.interface, default
+        /// 127.0.0.1: this machine only; a field needs its network's interface address].
+        #[arg(long, value_name = "IP")]
+        interface: Option<std::net::Ipv4Addr>,
     },
     /// Play a whole match in the embedded simulator and print the result.
     Match(tikitaka::cli::match_::MatchArgs),
     /// Run the embedded simulator as a grSim-compatible network server.
     Sim(tikitaka::cli::sim::SimArgs),
+    /// Hold `run` against the embedded simulator for a long time with a referee cycling
+    /// through every command: memory growth, worst tick, robots left without commands.
+    Soak(tikitaka::cli::soak::SoakArgs),
+    /// A million random, torn and bit-flipped datagrams through the live receive path
+    /// (loopback only): packets/s, bad-packet count, valid vision still tracked.
+    Flood(tikitaka::cli::flood::FloodArgs),
     /// Print the effective configuration (defaults with --config files layered over them).
     Config,
     /// Inspect, record, replay and dump SSL log files.
@@ -58,12 +68,12 @@ enum Command {
     Sweep(SweepArgs),
     /// Ball and interception models: `model ball`, `model intercept`.
     Model(tikitaka::cli::model::ModelArgs),
-    /// Pictures: `heatmap intercept` (the paper's Fig. 2/3), `heatmap feasible` (Fig. 5).
+    /// Pictures: `heatmap intercept` (the paper's Fig. 2/3), `heatmap feasible` (Fig. 5), `heatmap passscore` (Fig. 6).
     Heatmap(tikitaka::cli::heatmap::HeatmapArgs),
     /// Train the pass scorer (deep Q-learning in self-play, or offline from SSL logs).
     #[command(subcommand)]
     Train(tikitaka::cli::train::TrainCommand),
-    /// The paper's experiments: `eval 4v4` (passing), `eval passscore` (Fig. 6).
+    /// Experiments: `eval 4v4` (the paper's passing test), `eval passscore` (Fig. 6), `eval match` (MLP vs linear scorer).
     #[command(subcommand)]
     Eval(tikitaka::cli::eval::EvalCommand),
 }
@@ -110,12 +120,16 @@ struct SweepArgs {
 }
 
 fn main() -> ExitCode {
+    use std::io::IsTerminal;
+    ensure_runtime_dir();
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
                 .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
         )
         .with_writer(std::io::stderr)
+        // Colour codes only where a person reads them: a log file keeps plain text.
+        .with_ansi(std::io::stderr().is_terminal())
         .init();
     let cli = Cli::parse();
     match run(cli) {
@@ -127,12 +141,53 @@ fn main() -> ExitCode {
     }
 }
 
+/// Mesa's Vulkan loader prints "error: XDG_RUNTIME_DIR is invalid or not set" on every adapter
+/// probe when the variable is missing (a service, a container, CI). The message is harmless but
+/// reads like a failure, so give the process a private runtime directory before any probe.
+fn ensure_runtime_dir() {
+    let valid = std::env::var_os("XDG_RUNTIME_DIR")
+        .map(PathBuf::from)
+        .is_some_and(|d| d.is_dir());
+    if valid {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("tikitaka-runtime-{}", user_id()));
+    if std::fs::create_dir_all(&dir).is_ok() {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
+        }
+        // SAFETY: called first thing in main, before any other thread exists.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+    }
+}
+
+/// The user's id from /proc (no libc call), so two users get two directories.
+fn user_id() -> String {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("Uid:"))
+                .and_then(|l| l.split_whitespace().nth(1).map(str::to_owned))
+        })
+        .unwrap_or_else(|| "user".to_owned())
+}
+
 fn run(cli: Cli) -> anyhow::Result<()> {
     let mut config = Config::load(&cli.config)?;
     match cli.command {
-        Command::Run { seconds, color } => {
+        Command::Run {
+            seconds,
+            color,
+            interface,
+        } => {
             if let Some(c) = color {
                 config.team.color = c;
+            }
+            if let Some(i) = interface {
+                config.network.interface = i;
             }
             let runtime = tokio::runtime::Builder::new_multi_thread()
                 .enable_all()
@@ -146,6 +201,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Match(a) => tikitaka::cli::match_::run(&a, &config)?,
         Command::Sim(a) => tikitaka::cli::sim::run(&a, &config)?,
+        Command::Soak(a) => tikitaka::cli::soak::run(&a, &config)?,
+        Command::Flood(a) => tikitaka::cli::flood::run(&a, &config)?,
         Command::Config => print!("{config}"),
         Command::Log(c) => tikitaka::cli::log::run(c, &config)?,
         Command::Capture(c) => tikitaka::cli::log::run_capture(c)?,

@@ -33,6 +33,7 @@ fn recorded() -> &'static Path {
             blue: "ai".into(),
             yellow: "baseline".into(),
             record: Some(path.clone()),
+            png: None,
             json: false,
         };
         play(&args, &config()).unwrap();

@@ -29,6 +29,9 @@ pub enum Decision {
     },
     /// Nothing good: chip it away along `dir`.
     Clear { dir: Vec2, speed: f32 },
+    /// The pass search for this world is still under way (a tick, on an idle machine): keep
+    /// the ball, face `dir`, decide on the next tick.
+    Hold { dir: Vec2 },
 }
 
 /// A pass planner proposes the best pass from the ball for the leader, with a score that is
@@ -36,6 +39,15 @@ pub enum Decision {
 pub trait PassPlanner {
     fn best_pass(&mut self, world: &World, leader: u32, config: &Config)
     -> Option<(Decision, f32)>;
+
+    /// `best_pass` had no answer yet because its search is still running (see
+    /// `pass::pipeline`): ask again next tick rather than clear the ball.
+    fn pending(&self) -> bool {
+        false
+    }
+
+    /// Blocks until a search under way has finished (benchmarks: the idle time between frames).
+    fn wait(&mut self) {}
 }
 
 /// How good a shot from `from` with this open angle is, on the planners' score scale.
@@ -82,6 +94,13 @@ pub fn decide(
         };
     }
     let pass = planner.best_pass(world, leader.id, config);
+    if pass.is_none() && planner.pending() {
+        let aim = shot.map_or(world.field.their_goal(), |(p, _)| p);
+        let dir = aim - from;
+        return Decision::Hold {
+            dir: if dir.norm() > 1e-6 { dir.normalize() } else { Vec2::new(1.0, 0.0) },
+        };
+    }
     let shot_value = shot
         .map(|(_, a)| shot_score(world, from, a))
         .filter(|_| goal_dist < 6.0);

@@ -19,6 +19,7 @@ use crate::config::{Config, KickMode};
 use crate::geometry::{Field, Vec2};
 use crate::physics::StraightBall;
 use crate::world::{Ball, Robot, World};
+use crate::pass::pipeline::Delivery;
 use attack::{Decision, PassPlanner};
 use motion::{MoveLimits, Obstacle};
 use roles::{RoleAssigner, Slot};
@@ -130,20 +131,48 @@ pub struct Team {
 }
 
 impl Team {
+    /// The team for the embedded simulator and tools: the sweep runs in the tick and its
+    /// result is used a tick later (what the live worker gives on an idle machine), so matches
+    /// stay deterministic per seed.
     pub fn new(config: &Config) -> Self {
-        // The scorer named in `[score]` (the learned MLP by default); the team's own linear
-        // scorer when that cannot be loaded.
-        let scorer: Option<Box<dyn sweep_planner::CacopScorer + Send>> =
-            match crate::score::from_config(config) {
-                Ok(s) => Some(Box::new(crate::score::team::ScorerAdapter(s))),
-                Err(e) => {
-                    tracing::warn!(
-                        "[score] scorer unavailable ({e}); using the team's linear scorer"
-                    );
-                    None
-                }
-            };
-        let planner = sweep_planner::SweepPassPlanner::new(config, scorer);
+        Self::with_scorer(config, Self::configured_scorer(config), Delivery::NextTick)
+    }
+
+    /// The team for the live `run`: the sweep on a worker thread when `pass.sweep_worker`
+    /// (the tick never waits for it), else as in [`Team::new`].
+    pub fn live(config: &Config) -> Self {
+        let delivery = if config.pass.sweep_worker {
+            Delivery::Worker
+        } else {
+            Delivery::NextTick
+        };
+        Self::with_scorer(config, Self::configured_scorer(config), delivery)
+    }
+
+    /// Blocks until the pass search under way has finished. Only for benchmarks, which stand for
+    /// the idle time between two frames with it; a tick never waits.
+    pub fn wait_for_sweep(&mut self) {
+        self.planner.wait();
+    }
+
+    /// The scorer named in `[score]` (the learned MLP by default); the team's own linear
+    /// scorer (`None`) when that cannot be loaded.
+    fn configured_scorer(config: &Config) -> Option<Box<dyn sweep_planner::CacopScorer + Send>> {
+        match crate::score::from_config(config) {
+            Ok(s) => Some(Box::new(crate::score::team::ScorerAdapter(s))),
+            Err(e) => {
+                tracing::warn!("[score] scorer unavailable ({e}); using the team's linear scorer");
+                None
+            }
+        }
+    }
+
+    fn with_scorer(
+        config: &Config,
+        scorer: Option<Box<dyn sweep_planner::CacopScorer + Send>>,
+        delivery: Delivery,
+    ) -> Self {
+        let planner = sweep_planner::SweepPassPlanner::new(config, scorer, delivery);
         Self::with_planner(config, Box::new(planner))
     }
 
@@ -819,13 +848,13 @@ impl Team {
         } else {
             self.decide(world, leader, ball, skill)
         };
-        let (dir, kick) = match decision {
+        let (dir, kick): (Vec2, Option<Kick>) = match decision {
             Decision::Shoot { point, speed } => (
                 point - ball.pos,
-                Kick {
+                Some(Kick {
                     mode: KickMode::Flat,
                     speed,
-                },
+                }),
             ),
             Decision::Pass {
                 receiver,
@@ -846,22 +875,23 @@ impl Team {
                 plan.dir = dir;
                 plan.kick = kick.kick;
                 plan.receiver = receiver;
-                (dir, kick.kick)
+                (dir, Some(kick.kick))
             }
             Decision::Clear { dir, speed } => (
                 dir,
-                Kick {
+                Some(Kick {
                     mode: KickMode::Chip,
                     speed,
-                },
+                }),
             ),
+            Decision::Hold { dir } => (dir, None),
         };
         let cmd = skills::kick_ball(
             skill,
             leader,
             ball,
             dir,
-            Some(kick),
+            kick,
             !set_piece,
             &obs_no_ball,
             &skill.limits,

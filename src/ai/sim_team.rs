@@ -38,6 +38,13 @@ impl SimTeam {
     }
 }
 
+impl SimTeam {
+    /// See [`Team::wait_for_sweep`].
+    pub fn wait_for_sweep(&mut self) {
+        self.team.wait_for_sweep();
+    }
+}
+
 impl TeamAi for SimTeam {
     fn tick(&mut self, world: &World, referee: &Referee) -> Commands {
         self.game.push_referee(referee);

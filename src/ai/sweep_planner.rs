@@ -9,7 +9,8 @@ use super::skills::best_shot;
 use crate::command::Kick;
 use crate::config::Config;
 use crate::geometry::Vec2;
-use crate::pass::{Cacop, Sweeper, provisional_score};
+use crate::pass::pipeline::{Delivery, Finished, SweepPipeline};
+use crate::pass::{Cacop, Frame, Sweeper, provisional_score, reference};
 use crate::world::World;
 
 /// Ranks CACOPs; higher is better.
@@ -65,49 +66,69 @@ const MAX_ARRIVAL_SPEED: f32 = 3.5;
 /// Shortest pass worth playing (m).
 const MIN_PASS_DISTANCE: f32 = 0.7;
 
+/// How old (s) a finished sweep may be when a tick uses it, and how far (m) the ball may have
+/// moved since: beyond either the sweep is done again for the world of now.
+const MAX_SWEEP_AGE: f64 = 0.1;
+const MAX_BALL_SHIFT: f32 = 0.1;
+/// Best-scored passes of an older sweep re-judged against the world of now, best first.
+const RECHECKED: usize = 8;
+
 /// The pass planner of the real team.
 pub struct SweepPassPlanner {
-    sweeper: Sweeper,
+    pipeline: SweepPipeline,
+    /// The sweeper's config (the re-check judges with the same frame settings).
+    config: Config,
     /// `None`: the team's own linear scorer ([`TeamScorer`]).
     scorer: Option<Box<dyn CacopScorer + Send>>,
     /// Our goalkeeper, who alone may receive in our defense area (when configured).
     pub goalie: Option<u32>,
+    /// The last call found no usable sweep and one is under way.
+    pending: bool,
 }
 
 impl SweepPassPlanner {
-    /// With a given scorer, or the team's own linear one (`None`).
-    pub fn new(config: &Config, scorer: Option<Box<dyn CacopScorer + Send>>) -> Self {
+    /// With a given scorer, or the team's own linear one (`None`); `delivery` says when a sweep
+    /// comes back ([`Delivery::Inline`] for tools and tests, [`Delivery::NextTick`] in the
+    /// embedded simulator, [`Delivery::Worker`] live).
+    pub fn new(
+        config: &Config,
+        scorer: Option<Box<dyn CacopScorer + Send>>,
+        delivery: Delivery,
+    ) -> Self {
         Self {
-            sweeper: Sweeper::new(config),
+            pipeline: SweepPipeline::new(Sweeper::new(config), delivery),
+            config: config.clone(),
             scorer,
             goalie: None,
+            pending: false,
         }
     }
 
-    pub fn with_sweeper(sweeper: Sweeper, scorer: Option<Box<dyn CacopScorer + Send>>) -> Self {
-        Self {
-            sweeper,
-            scorer,
-            goalie: None,
-        }
+    /// Whether a sweep made for another world still fits this one (same leader and goalkeeper,
+    /// recent, the ball about where it was).
+    fn fits(&self, f: &Finished, world: &World, leader: u32) -> bool {
+        let age = world.time - f.time;
+        f.leader == leader
+            && f.goalie == self.goalie
+            && (0.0..=MAX_SWEEP_AGE).contains(&age)
+            && world
+                .ball
+                .is_some_and(|b| (b.pos - f.ball).norm() <= MAX_BALL_SHIFT)
     }
-}
 
-impl PassPlanner for SweepPassPlanner {
-    fn best_pass(
+    /// The best playable CACOP of `cacops`; when they were swept from an earlier world
+    /// (`recheck`), the best that is still feasible, with the same receiver, in this one.
+    fn choose(
         &mut self,
         world: &World,
         leader: u32,
         config: &Config,
+        cacops: Vec<Cacop>,
+        recheck: bool,
     ) -> Option<(Decision, f32)> {
         let origin = world.ball?.pos;
-        let result = self
-            .sweeper
-            .sweep_with_goalie(world, leader, self.goalie)
-            .ok()?;
         let speed_scale = config.kick.flat_max_speed;
-        let playable: Vec<Cacop> = result
-            .cacops
+        let playable: Vec<Cacop> = cacops
             .into_iter()
             .filter(|c| c.features.ball_speed * speed_scale <= MAX_ARRIVAL_SPEED)
             .filter(|c| (Vec2::new(c.point[0], c.point[1]) - origin).norm() >= MIN_PASS_DISTANCE)
@@ -123,10 +144,19 @@ impl PassPlanner for SweepPassPlanner {
             Some(s) => s.score(&playable),
             None => team_scorer.score(&playable),
         };
-        let (best, _) = playable
-            .iter()
-            .zip(&scores)
-            .max_by(|a, b| a.1.total_cmp(b.1))?;
+        let mut ranked: Vec<(&Cacop, f32)> = playable.iter().zip(scores).collect();
+        ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let best = if recheck {
+            let frame = Frame::new(&self.config, world, leader, self.goalie)?;
+            ranked.iter().take(RECHECKED).find_map(|(c, _)| {
+                let outcome = *reference::outcomes(&frame, std::slice::from_ref(&c.action)).first()?;
+                frame
+                    .judge(c.action_index, &c.action, &outcome)
+                    .filter(|now| now.receiver == c.receiver)
+            })?
+        } else {
+            ranked.first()?.0.clone()
+        };
         let point = Vec2::new(best.point[0], best.point[1]);
         let angle = best_shot(world, point, Some(best.receiver)).map_or(0.0, |(_, a)| a);
         // A pass is worth what the receiver's shot will be worth, a little less for the risk.
@@ -146,5 +176,37 @@ impl PassPlanner for SweepPassPlanner {
             },
             value,
         ))
+    }
+}
+
+impl PassPlanner for SweepPassPlanner {
+    fn best_pass(
+        &mut self,
+        world: &World,
+        leader: u32,
+        config: &Config,
+    ) -> Option<(Decision, f32)> {
+        self.pending = false;
+        // The newest finished sweep when it fits this world; otherwise sweep this world (inline
+        // it answers at once, else a later tick collects it).
+        let finished = match self.pipeline.collect() {
+            Some(f) if self.fits(&f, world, leader) => Some(f),
+            _ => self.pipeline.submit_inline(world, leader, self.goalie),
+        };
+        let Some(f) = finished else {
+            self.pending = self.pipeline.busy();
+            return None;
+        };
+        let recheck = f.time != world.time;
+        let cacops = f.result.ok()?.cacops;
+        self.choose(world, leader, config, cacops, recheck)
+    }
+
+    fn pending(&self) -> bool {
+        self.pending
+    }
+
+    fn wait(&mut self) {
+        self.pipeline.wait();
     }
 }

@@ -88,7 +88,11 @@ fn the_sweep_planner_passes_to_the_free_teammate() {
     w.ours.push(Robot::at_rest(2, Vec2::new(2.5, 1.5), 0.0));
     w.theirs
         .push(Robot::at_rest(0, Vec2::new(5.5, 0.0), std::f32::consts::PI));
-    let mut planner = sweep_planner::SweepPassPlanner::new(&config, None);
+    let mut planner = sweep_planner::SweepPassPlanner::new(
+        &config,
+        None,
+        crate::pass::pipeline::Delivery::Inline,
+    );
     let (decision, _) = planner
         .best_pass(&w, 1, &config)
         .expect("a free teammate gives a pass");

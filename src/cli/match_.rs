@@ -10,8 +10,9 @@ use std::path::PathBuf;
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct MatchArgs {
-    /// Playing time of the match (simulated seconds, two halves; breaks come on top).
-    #[arg(long, default_value_t = 600.0)]
+    /// Playing time of the match (simulated seconds, two halves; stoppages and the half-time
+    /// break come on top).
+    #[arg(long, default_value_t = 300.0)]
     pub seconds: f64,
     /// Seed of every random draw [config: sim.seed].
     #[arg(long)]
@@ -28,6 +29,9 @@ pub struct MatchArgs {
     /// Record vision and referee messages into an SSL log file (.gz compresses it).
     #[arg(long, value_name = "FILE.log")]
     pub record: Option<PathBuf>,
+    /// Also draw the match summary (score, shots, passes, possession, fouls) into this PNG.
+    #[arg(long, value_name = "FILE.png")]
+    pub png: Option<PathBuf>,
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -79,10 +83,26 @@ pub fn play(args: &MatchArgs, config: &Config) -> anyhow::Result<MatchReport> {
 /// `tikitaka match`: plays and prints the result.
 pub fn run(args: &MatchArgs, config: &Config) -> anyhow::Result<()> {
     let report = play(args, config)?;
+    if let Some(png) = &args.png {
+        crate::viz::summary::draw_match(&report, png)
+            .with_context(|| format!("cannot write {}", png.display()))?;
+    }
     if args.json {
         println!("{}", serde_json::to_string(&json(&report))?);
-    } else {
-        print!("{}", text(&report));
+        return Ok(());
+    }
+    print!("{}", text(&report));
+    if let Some(path) = &args.record {
+        println!(
+            "match log: {} (SSL log format: `tikitaka log info`, `tikitaka track`, `tikitaka train offline` read it)",
+            path.display()
+        );
+    }
+    if let Some(path) = &args.png {
+        println!("summary picture: {}", path.display());
+    }
+    if args.record.is_none() && args.png.is_none() {
+        println!("(--record FILE.log.gz keeps the match as an SSL log, --png FILE.png draws this summary)");
     }
     Ok(())
 }
@@ -113,11 +133,25 @@ pub fn json(r: &MatchReport) -> serde_json::Value {
     })
 }
 
+/// The winner line: who won, or a draw.
+pub fn result_line(r: &MatchReport) -> String {
+    use std::cmp::Ordering::*;
+    match r.blue.goals.cmp(&r.yellow.goals) {
+        Greater => format!("blue ({}) won {} : {}", r.blue_ai, r.blue.goals, r.yellow.goals),
+        Less => format!("yellow ({}) won {} : {}", r.yellow_ai, r.yellow.goals, r.blue.goals),
+        Equal => format!("draw {} : {}", r.blue.goals, r.yellow.goals),
+    }
+}
+
 fn text(r: &MatchReport) -> String {
     let play_time = (r.blue.possession_seconds + r.yellow.possession_seconds).max(1e-9);
     let mut s = format!(
-        "blue ({}) {} : {} yellow ({})\n",
-        r.blue_ai, r.blue.goals, r.yellow.goals, r.yellow_ai
+        "blue ({}) {} : {} yellow ({})\n{}\n",
+        r.blue_ai,
+        r.blue.goals,
+        r.yellow.goals,
+        r.yellow_ai,
+        result_line(r)
     );
     for (name, t) in [("blue", &r.blue), ("yellow", &r.yellow)] {
         let kinds: Vec<String> = t
@@ -127,10 +161,10 @@ fn text(r: &MatchReport) -> String {
             .map(|(k, n)| format!("{k} {n}"))
             .collect();
         s += &format!(
-            "{name:>6}: shots {}, passes {}/{} completed, possession {:.0} %, fouls {}{}\n",
+            "{name:>6}: shots {}, passes {} completed / {} intercepted or lost, possession {:.0} %, fouls {}{}\n",
             t.shots,
             t.passes.completed,
-            t.passes.attempted,
+            t.passes.attempted.saturating_sub(t.passes.completed),
             100.0 * t.possession_seconds / play_time,
             t.fouls,
             if kinds.is_empty() {
@@ -140,8 +174,10 @@ fn text(r: &MatchReport) -> String {
             }
         );
     }
+    s += "        (shots: kicks aimed between the opponent's posts, on target or not; possession: share of \
+          ball-in-play time each team touched the ball last)\n";
     s += &format!(
-        "{:.0} s simulated in {:.2} s: {:.0}x real time\n",
+        "{:.0} s simulated (playing time plus stoppages and the half-time break) in {:.2} s: {:.0}x real time\n",
         r.sim_seconds, r.wall_seconds, r.speedup
     );
     s

@@ -3,11 +3,13 @@
 //! can call the handlers directly.
 
 pub mod eval;
+pub mod flood;
 pub mod heatmap;
 pub mod log;
 pub mod match_;
 pub mod model;
 pub mod sim;
+pub mod soak;
 pub mod sweep;
 pub mod track;
 pub mod train;
@@ -19,7 +21,7 @@ use crate::io::multicast::Endpoint;
 
 /// Command-line overrides of the multicast streams; whatever is not given comes from the
 /// `[network]` section of the configuration (league defaults: SSL-Vision 224.5.23.2:10006,
-/// grSim 10020, referee 224.5.23.1:10003, interface 0.0.0.0).
+/// grSim 10020, referee 224.5.23.1:10003, interface 127.0.0.1: this machine only).
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct EndpointArgs {
     /// Vision multicast group and port [config: network.vision_group/vision_port].

@@ -11,7 +11,8 @@ pub struct SimArgs {
     /// Vision multicast group and port (grSim's: 224.5.23.2:10020).
     #[arg(long, value_name = "ADDR:PORT")]
     pub vision: Option<SocketAddrV4>,
-    /// Interface to send multicast from, 127.0.0.1 for loopback [config: network.interface].
+    /// Interface to send multicast from and to bind the command ports on [config:
+    /// network.interface, default 127.0.0.1: this machine only; 0.0.0.0 opens every network].
     #[arg(long, value_name = "IP")]
     pub interface: Option<Ipv4Addr>,
     /// Do not run the game controller (no referee messages).
@@ -30,6 +31,7 @@ pub fn run(args: &SimArgs, config: &Config) -> anyhow::Result<()> {
     }
     if let Some(i) = args.interface {
         opts.vision.interface = i;
+        opts.bind = i;
         if let Some(r) = opts.referee.as_mut() {
             r.interface = i;
         }
@@ -39,8 +41,9 @@ pub fn run(args: &SimArgs, config: &Config) -> anyhow::Result<()> {
     }
     opts.seconds = args.seconds;
     eprintln!(
-        "tikitaka sim: vision {}, grSim commands on {}, simulation protocol {}/{}/{}{}",
+        "tikitaka sim: vision {}, grSim commands on {}:{}, simulation protocol {}/{}/{}{}",
         opts.vision,
+        opts.bind,
         opts.grsim_command_port,
         opts.control_port,
         opts.blue_port,

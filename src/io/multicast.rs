@@ -154,7 +154,13 @@ pub fn sender(ep: &Endpoint, ttl: u32) -> io::Result<UdpSocket> {
 /// "port unreachable" (simulator not running yet) surfaces as `ConnectionRefused` on a later
 /// `send`/`recv`: treat that as transient. Must be called inside a tokio runtime.
 pub async fn unicast_sender(target: SocketAddr) -> io::Result<UdpSocket> {
+    // A simulator on this machine is answered from loopback only: the reply port is not
+    // reachable from the network.
     let local: SocketAddr = match target {
+        SocketAddr::V4(t) if t.ip().is_loopback() => SocketAddr::from((Ipv4Addr::LOCALHOST, 0)),
+        SocketAddr::V6(t) if t.ip().is_loopback() => {
+            SocketAddr::from((std::net::Ipv6Addr::LOCALHOST, 0))
+        }
         SocketAddr::V4(_) => SocketAddr::from((Ipv4Addr::UNSPECIFIED, 0)),
         SocketAddr::V6(_) => SocketAddr::from((std::net::Ipv6Addr::UNSPECIFIED, 0)),
     };

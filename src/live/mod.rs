@@ -28,7 +28,7 @@ pub fn unix_now() -> f64 {
 }
 
 /// What the receiving tasks forward.
-enum Input {
+pub(crate) enum Input {
     Vision(SslWrapperPacket, f64),
     Referee(Referee),
 }
@@ -38,6 +38,18 @@ enum Input {
 struct Stats {
     frames: u32,
     tick_us: Vec<u32>,
+    /// Command frames sent later than one period after their scheduled time.
+    late: u32,
+}
+
+/// Figures over the whole run, printed at exit.
+#[derive(Default, Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RunTotals {
+    pub ticks: u64,
+    pub worst_tick_ms: f64,
+    pub late_frames: u64,
+    /// Ticks in which at least one robot of ours that vision sees got no command.
+    pub robots_left_without_command: u64,
 }
 
 impl Stats {
@@ -53,7 +65,7 @@ impl Stats {
 
 /// Spawns a task that receives one stream, decodes it and forwards it; bad datagrams are
 /// counted and skipped (the counters are logged every second by the loop).
-fn spawn_receiver<T: Send + 'static>(
+pub(crate) fn spawn_receiver<T: Send + 'static>(
     ep: Endpoint,
     decode: fn(&[u8]) -> Result<T, crate::io::decode::DecodeError>,
     wrap: fn(T, f64) -> Input,
@@ -87,8 +99,29 @@ fn spawn_receiver<T: Send + 'static>(
     Ok(())
 }
 
-/// Runs the team until Ctrl-C (or for `seconds`, when given).
+/// Runs the team until Ctrl-C (or for `seconds`, when given), then prints the run's totals.
 pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
+    let totals = std::sync::Arc::new(std::sync::Mutex::new(RunTotals::default()));
+    let result = run_with_totals(config, seconds, totals.clone()).await;
+    if let Ok(t) = totals.lock() {
+        tracing::info!(
+            "run ended: {} ticks, worst tick {:.2} ms, {} command frames late, {} ticks with a robot left without a command",
+            t.ticks,
+            t.worst_tick_ms,
+            t.late_frames,
+            t.robots_left_without_command
+        );
+    }
+    result
+}
+
+/// The loop of [`run`]; `totals` is kept up to date every tick, so a caller that stops the
+/// loop from outside (Ctrl-C, a soak test) still reads the figures.
+pub async fn run_with_totals(
+    config: Config,
+    seconds: Option<f64>,
+    totals: std::sync::Arc<std::sync::Mutex<RunTotals>>,
+) -> anyhow::Result<()> {
     let n = &config.network;
     let vision_ep = Endpoint::new(n.vision_group, n.vision_port).on(n.interface);
     let referee_ep = Endpoint::new(n.referee_group, n.referee_port).on(n.interface);
@@ -112,7 +145,7 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
 
     let mut tracker = Tracker::new(&config);
     let mut game = GameTracker::new(&config);
-    let mut team = Team::new(&config);
+    let mut team = Team::live(&config);
     let mut radio = Radio::open(&config, config.team.color).await?;
     tracing::info!(
         "running as {:?}: vision {vision_ep}, referee {referee_ep}, radio {}",
@@ -124,6 +157,8 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
     ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
     let mut last_vision: Option<f64> = None;
     let mut saw_referee = false;
+    let mut last_referee = Instant::now();
+    let mut referee_was_silent = false;
     let mut stats = Stats::default();
     let mut last_status = Instant::now();
     let started = Instant::now();
@@ -144,11 +179,26 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
                 Some(Input::Referee(r)) => {
                     game.push_referee(&r);
                     saw_referee = true;
+                    last_referee = Instant::now();
                 }
                 None => anyhow::bail!("the receivers stopped"),
             },
-            _ = ticker.tick() => {
+            scheduled = ticker.tick() => {
                 let now = unix_now();
+                let referee_silent = saw_referee
+                    && last_referee.elapsed().as_secs_f64() > config.game.referee_timeout;
+                if referee_silent != referee_was_silent {
+                    if referee_silent {
+                        tracing::warn!(
+                            "no referee packet for {:.1} s: holding the last safe state ({:?})",
+                            last_referee.elapsed().as_secs_f64(),
+                            game.game().held_safe().state
+                        );
+                    } else {
+                        tracing::info!("referee packets are back");
+                    }
+                    referee_was_silent = referee_silent;
+                }
                 let frame = game.frame();
                 let silent = last_vision.is_none_or(|t| now - t > config.radio.vision_timeout);
                 let tick_start = Instant::now();
@@ -158,7 +208,9 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
                     Commands::stop_all(last_commands.robots.iter().map(|c| c.id).chain(world.ours.iter().map(|r| r.id)).collect::<std::collections::BTreeSet<_>>())
                 } else {
                     game.push_ball(world.ball.map(|b| b.pos));
-                    let ctx = if saw_referee {
+                    let ctx = if referee_silent {
+                        Context::from_game(&game.game().held_safe())
+                    } else if saw_referee {
                         Context::from_game(game.game())
                     } else {
                         Context::free_play(&config)
@@ -167,23 +219,49 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
                     team.set_designated(game.game().designated_position);
                     team.tick(&world, &ctx)
                 };
-                stats.tick_us.push(tick_start.elapsed().as_micros() as u32);
+                let tick_us = tick_start.elapsed().as_micros() as u32;
+                stats.tick_us.push(tick_us);
                 tracker.set_commands(&commands, now, &frame);
                 let sent = commands.with_kicker_speeds(config.kick.efficiency);
                 radio.send(&sent, now, |id| world.our_robot(id).map(|r| r.orientation)).await;
                 radio.poll_replies();
+                let late = scheduled.elapsed() > period;
+                stats.late += late as u32;
+                // A robot we see but do not command would keep its last wheel speeds (or, in
+                // grSim, stop dead): count it.
+                let forgotten = world
+                    .ours
+                    .iter()
+                    .any(|r| commands.robots.iter().all(|c| c.id != r.id));
+                if let Ok(mut t) = totals.lock() {
+                    t.ticks += 1;
+                    t.worst_tick_ms = t.worst_tick_ms.max(tick_us as f64 / 1000.0);
+                    t.late_frames += late as u64;
+                    t.robots_left_without_command += forgotten as u64;
+                }
                 last_commands = commands;
                 if last_status.elapsed() >= Duration::from_secs(1) {
                     let secs = last_status.elapsed().as_secs_f64();
-                    let (p50, p99) = (stats.percentile(0.5), stats.percentile(0.99));
+                    let (p50, p99, max) =
+                        (stats.percentile(0.5), stats.percentile(0.99), stats.percentile(1.0));
                     let bad_vision = vision_counters.lock().map(|c| c.bad).unwrap_or(0);
                     tracing::info!(
-                        "vision {:.0} camera frames/s (bad {}), tick p50 {:.2} ms p99 {:.2} ms, state {}{}, ours {} theirs {} ball {}",
+                        "vision {:.0} camera frames/s (bad {}), tick p50 {:.2} ms p99 {:.2} ms max {:.2} ms, late frames {}, state {}{}, ours {} theirs {} ball {}",
                         stats.frames as f64 / secs,
                         bad_vision,
                         p50,
                         p99,
-                        if saw_referee { format!("{:?}", game.game().state) } else { "free play (no referee)".into() },
+                        max,
+                        stats.late,
+                        if referee_silent {
+                            format!("{:?} [REFEREE SILENT {:.0} s: holding the last safe state]", game.game().held_safe().state, last_referee.elapsed().as_secs_f64())
+                        } else if let Some(w) = game.counter_warning() {
+                            format!("{:?} [{w}]", game.game().state)
+                        } else if saw_referee {
+                            format!("{:?}", game.game().state)
+                        } else {
+                            "free play (no referee)".into()
+                        },
                         if silent { " [NO VISION: robots stopped]" } else { "" },
                         world.ours.len(),
                         world.theirs.len(),

@@ -18,6 +18,7 @@ pub mod frame;
 pub mod gpu;
 pub mod grid;
 pub mod reference;
+pub mod pipeline;
 pub mod scene;
 
 pub use features::{Features, N_FEATURES};
@@ -99,6 +100,10 @@ pub enum SweepError {
     NoLeader(u32),
 }
 
+/// Why `auto` fell back to the CPU, once this process has probed: later sweepers (a match has
+/// several) reuse the answer instead of probing the adapters again.
+static AUTO_FALLBACK: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+
 /// Holds the action grid, the config and (for the GPU) the device, pipelines and buffers.
 pub struct Sweeper {
     config: Config,
@@ -125,19 +130,45 @@ impl Sweeper {
         let (backend, gpu, why) = match choice {
             SweepBackend::Reference => (Backend::Reference, None, None),
             SweepBackend::Cpu => (Backend::Cpu, None, None),
+            SweepBackend::Auto if AUTO_FALLBACK.get().is_some() => {
+                // This process already probed and settled on the CPU: no second probe, no
+                // second line.
+                return Self {
+                    config: config.clone(),
+                    grid,
+                    backend: Backend::Cpu,
+                    gpu: None,
+                    gpu_unavailable: AUTO_FALLBACK.get().cloned(),
+                };
+            }
             SweepBackend::Auto | SweepBackend::Gpu => match gpu::GpuSweep::new(config, &grid) {
                 Ok(g) if choice == SweepBackend::Auto && g.is_software() => {
-                    let why = format!("only a software adapter, {}: slower", g.adapter());
-                    tracing::info!("GPU sweep not used ({why}); using the CPU fast path");
+                    let why = format!(
+                        "the only GPU adapter is a software one ({}), slower than the CPU",
+                        g.adapter()
+                    );
                     (Backend::Cpu, None, Some(why))
                 }
                 Ok(g) => (Backend::Gpu, Some(g), None),
-                Err(e) => {
-                    tracing::warn!("GPU sweep unavailable ({e:#}); using the CPU fast path");
-                    (Backend::Cpu, None, Some(format!("{e:#}")))
-                }
+                Err(e) => (Backend::Cpu, None, Some(format!("the GPU is unavailable ({e:#})"))),
             },
         };
+        if choice == SweepBackend::Auto
+            && let Some(why) = &why
+        {
+            let _ = AUTO_FALLBACK.set(why.clone());
+        }
+        // One line a user can read at start-up: which backend, and why.
+        let asked = format!("{choice:?}").to_lowercase();
+        match (&backend, &why, &gpu) {
+            (Backend::Gpu, _, Some(g)) => {
+                tracing::info!("sweep backend: GPU on {} (pass.backend = {asked})", g.adapter())
+            }
+            (_, Some(why), _) => tracing::info!(
+                "sweep backend: CPU fast path, because {why} (pass.backend = {asked})"
+            ),
+            (b, _, _) => tracing::debug!("sweep backend: {b:?} (pass.backend = {asked})"),
+        }
         Self {
             config: config.clone(),
             grid,

@@ -30,7 +30,11 @@ impl ScoredTeam {
     pub fn new(color: TeamColor, config: &Config, scorer: Box<dyn Scorer>) -> SimTeam {
         let name = format!("ai+{}", scorer.name());
         SimTeam::with_team(color, config, &name, |config| {
-            let planner = SweepPassPlanner::new(config, Some(Box::new(ScorerAdapter(scorer))));
+            let planner = SweepPassPlanner::new(
+                config,
+                Some(Box::new(ScorerAdapter(scorer))),
+                crate::pass::pipeline::Delivery::NextTick,
+            );
             Team::with_planner(config, Box::new(planner))
         })
     }

@@ -36,7 +36,8 @@ pub struct ServerOptions {
     pub vision: Endpoint,
     /// Referee multicast, when our game controller runs.
     pub referee: Option<Endpoint>,
-    /// Address the command sockets bind to.
+    /// Address the command sockets bind to: `network.interface` (loopback by default), so only
+    /// this machine can move robots unless the user opens it deliberately.
     pub bind: Ipv4Addr,
     pub grsim_command_port: u16,
     pub status_port_blue: u16,
@@ -59,7 +60,7 @@ impl ServerOptions {
                 .referee
                 .send_referee
                 .then(|| Endpoint::new(n.referee_group, n.referee_port).on(n.interface)),
-            bind: Ipv4Addr::UNSPECIFIED,
+            bind: n.interface,
             grsim_command_port: n.grsim_command_port,
             status_port_blue: n.grsim_status_port_blue,
             status_port_yellow: n.grsim_status_port_yellow,

@@ -1,13 +1,14 @@
 //! The paper's Fig. 5: the field with both teams, every feasible interception point (flat kicks
 //! light blue, chips orange) and the best flat and best chip ball paths.
 //!
-//! Drawn without text so that no font library is needed: ours are blue discs, theirs yellow,
-//! the leader has a white ring, the ball is an orange dot with a black rim.
+//! Ours are blue discs, theirs yellow, the leader has a white ring, the ball is an orange dot
+//! with a black rim; a title and a legend (bitmap font, no font library) say so on the picture.
 
 use crate::config::{Config, KickMode};
 use crate::geometry::Vec2;
 use crate::pass::{Frame, Scene, SweepResult, provisional_score};
 use crate::physics::BallSample;
+use crate::viz::text;
 use anyhow::Context;
 use plotters::prelude::*;
 use std::path::Path;
@@ -163,6 +164,35 @@ pub fn draw(
             ShapeStyle::from(&BLACK).stroke_width(1),
         ))
         .map_err(|e| err(&e))?;
+    }
+    // Title (top margin) and legend (bottom margin).
+    let flat = result
+        .cacops
+        .iter()
+        .filter(|c| c.action.mode == KickMode::Flat)
+        .count();
+    let title = format!(
+        "feasible set: {} pass points ({} flat, {} chip), leader: blue {}",
+        result.cacops.len(),
+        flat,
+        result.cacops.len() - flat,
+        scene.leader
+    );
+    text::label(&root, &title, (8, 6), 2, &WHITE).map_err(|e| err(&e))?;
+    let legend: [(&str, RGBColor); 6] = [
+        ("ours", RGBColor(20, 60, 230)),
+        ("theirs", RGBColor(240, 220, 0)),
+        ("flat pass point", light_blue),
+        ("chip pass point", orange),
+        ("best flat pass", RGBColor(0, 90, 255)),
+        ("best chip pass", RGBColor(220, 60, 0)),
+    ];
+    let (mut x, y) = (8, h as i32 - 18);
+    for (name, colour) in legend {
+        root.draw(&Rectangle::new([(x, y), (x + 12, y + 12)], colour.filled()))
+            .map_err(|e| err(&e))?;
+        text::label(&root, name, (x + 18, y + 2), 1, &WHITE).map_err(|e| err(&e))?;
+        x += 18 + text::width(name, 1) + 24;
     }
     root.present()
         .with_context(|| format!("writing {}", out.display()))?;

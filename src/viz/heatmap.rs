@@ -6,6 +6,7 @@
 use crate::physics::{
     BallSample, FieldBounds, RobotLimits, StraightBall, Vec2, intercept, sample_straight,
 };
+use crate::viz::text;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -77,6 +78,8 @@ const NONE_COLOUR: RGBColor = RGBColor(170, 40, 40);
 /// Pixels per cell and margin (the boundary strip around the lines), in pixels.
 const PX: i32 = 4;
 const MARGIN: i32 = 24;
+/// Height of the colour scale strip under the field, in pixels.
+const LEGEND: i32 = 44;
 
 /// A plotters error as an error that names the file.
 fn drawing_error<E: std::fmt::Display>(path: &str, e: E) -> anyhow::Error {
@@ -94,7 +97,7 @@ pub fn draw_intercept_png(
     t_max: Option<f32>,
 ) -> anyhow::Result<()> {
     let w = grid.nx as i32 * PX + 2 * MARGIN;
-    let h = grid.ny as i32 * PX + 2 * MARGIN;
+    let h = grid.ny as i32 * PX + 2 * MARGIN + LEGEND;
     let mut img = BitMapBackend::new(path, (w as u32, h as u32));
     let shown = path.display().to_string();
     let err = |e| drawing_error(&shown, e);
@@ -165,7 +168,36 @@ pub fn draw_intercept_png(
         .map_err(err)?;
     img.draw_circle(to_px(stop), 4, &orange, false)
         .map_err(err)?;
-    img.present().map_err(err)?;
+    // Title and colour scale.
+    let root = img.into_drawing_area();
+    let area_err = |e| drawing_error(&shown, e);
+    let title = format!(
+        "first interception time of a robot at rest, ball at {:.1} m/s",
+        ball.speed(0.0)
+    );
+    text::label(&root, &title, (MARGIN, 6), 1, &WHITE).map_err(area_err)?;
+    let (y0, x0, bar_w) = (h - LEGEND + 8, MARGIN + 40, (w - 2 * MARGIN - 300).max(100));
+    for i in 0..bar_w {
+        let c = ramp(i as f32 / bar_w as f32);
+        root.draw(&Rectangle::new([(x0 + i, y0), (x0 + i + 1, y0 + 14)], c.filled()))
+            .map_err(area_err)?;
+    }
+    text::draw(&root, "0 s", (MARGIN, y0 + 3), 1, &WHITE).map_err(area_err)?;
+    text::draw(&root, &format!("{t_max:.1} s"), (x0 + bar_w + 6, y0 + 3), 1, &WHITE)
+        .map_err(area_err)?;
+    let none_x = x0 + bar_w + 80;
+    root.draw(&Rectangle::new([(none_x, y0), (none_x + 14, y0 + 14)], NONE_COLOUR.filled()))
+        .map_err(area_err)?;
+    text::draw(&root, "no interception", (none_x + 20, y0 + 3), 1, &WHITE).map_err(area_err)?;
+    text::draw(
+        &root,
+        "orange: ball start (disc) and where it stops or leaves (ring)",
+        (MARGIN, y0 + 22),
+        1,
+        &RGBColor(220, 220, 220),
+    )
+    .map_err(area_err)?;
+    root.present().map_err(area_err)?;
     Ok(())
 }
 

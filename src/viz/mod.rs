@@ -1,4 +1,7 @@
-//! Pictures: bitmap plots drawn with plotters (no system font libraries needed).
+//! Pictures: bitmap plots drawn with plotters (no system font libraries needed: text comes
+//! from the bitmap font in [`text`]).
 
 pub mod feasible;
 pub mod heatmap;
+pub mod summary;
+pub mod text;

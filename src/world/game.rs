@@ -117,6 +117,21 @@ pub struct Game {
 }
 
 impl Game {
+    /// What the team plays by while the referee is silent: the last state where it is safe to
+    /// hold (HALT, STOP, placement, timeout, the prepare states), and STOP in place of any state
+    /// with the ball in play, since nobody would tell us that the game was stopped.
+    pub fn held_safe(&self) -> Game {
+        let mut g = self.clone();
+        if matches!(
+            g.state,
+            GameState::Running | GameState::Kickoff(_) | GameState::FreeKick(_) | GameState::Penalty(_)
+        ) {
+            g.state = GameState::Stop;
+            g.next_state = None;
+        }
+        g
+    }
+
     /// Before any referee packet: halted, sides from config.
     pub fn new(config: &Config) -> Self {
         let max = config.field.max_robots;
@@ -284,6 +299,9 @@ pub struct GameTracker {
     set_piece: Option<SetPiece>,
     /// Last referee packet time (s), to drop replayed or reordered packets.
     last_packet_time: Option<f64>,
+    /// A lower command counter than the last one, and the referee time it first came: ignored
+    /// until it has held for `game.counter_regress_confirm`.
+    counter_regress: Option<(u32, f64)>,
 }
 
 impl GameTracker {
@@ -296,7 +314,19 @@ impl GameTracker {
             last_counter: None,
             set_piece: None,
             last_packet_time: None,
+            counter_regress: None,
         }
+    }
+
+    /// Why the last referee packets were ignored, when a command counter went backwards and the
+    /// referee has not yet kept to the lower one long enough to be believed.
+    pub fn counter_warning(&self) -> Option<String> {
+        let (new, _) = self.counter_regress?;
+        let old = self.last_counter?;
+        Some(format!(
+            "referee command counter went back from {old} to {new}: keeping {:?}",
+            self.game.state
+        ))
     }
 
     /// The current state.
@@ -357,6 +387,27 @@ impl GameTracker {
             }
         }
         self.last_packet_time = Some(time);
+        // A counter that goes backwards is a replayed or foreign packet, or a game controller
+        // that restarted. Keep the state we know until the lower counter has held for a while.
+        match self.last_counter {
+            Some(last) if r.command_counter < last => {
+                let since = match self.counter_regress {
+                    Some((c, since)) if c == r.command_counter => since,
+                    _ => time,
+                };
+                self.counter_regress = Some((r.command_counter, since));
+                if time - since < self.rules.counter_regress_confirm {
+                    return;
+                }
+                tracing::warn!(
+                    "referee command counter restarted at {} (was {last}): following it",
+                    r.command_counter
+                );
+                self.last_counter = None;
+                self.counter_regress = None;
+            }
+            _ => self.counter_regress = None,
+        }
         let command = Command::try_from(r.command).unwrap_or(Command::Halt);
         let stage = Stage::try_from(r.stage).unwrap_or(self.game.stage);
         let frame = Frame::resolve(&self.team, r.blue_team_on_positive_half);
@@ -514,6 +565,43 @@ mod tests {
             side: SideChoice::Referee,
         };
         c
+    }
+
+    #[test]
+    fn counter_that_goes_backwards_keeps_the_state_until_it_holds() {
+        let mut g = GameTracker::new(&blue());
+        let mut s = Script::new();
+        s.counter = 40;
+        assert_eq!(s.command(&mut g, Command::Stop, 0.1), GameState::Stop);
+        // A stray packet with an older counter and another command: ignored, and said so.
+        s.counter = 3;
+        s.command = Command::ForceStart;
+        assert_eq!(s.tick(&mut g, 0.1), GameState::Stop);
+        let warning = g.counter_warning().expect("a warning while the counter is lower");
+        assert!(warning.contains("41") && warning.contains('3'), "{warning}");
+        assert_eq!(s.tick(&mut g, 0.5), GameState::Stop, "0.6 s: not yet believed");
+        // The game controller really restarted: after 1 s of the lower counter it is followed.
+        assert_eq!(s.tick(&mut g, 0.6), GameState::Running);
+        assert_eq!(g.counter_warning(), None);
+        // And a normal increase afterwards is a new command again.
+        assert_eq!(s.command(&mut g, Command::Halt, 0.1), GameState::Halt);
+    }
+
+    #[test]
+    fn held_safe_stops_ball_in_play_states_and_keeps_the_others() {
+        let mut g = GameTracker::new(&blue());
+        let mut s = Script::new();
+        assert_eq!(s.command(&mut g, Command::ForceStart, 0.1), GameState::Running);
+        assert_eq!(g.game().held_safe().state, GameState::Stop);
+        s.command(&mut g, Command::DirectFreeBlue, 0.1);
+        assert_eq!(g.game().held_safe().state, GameState::Stop);
+        s.command(&mut g, Command::Halt, 0.1);
+        assert_eq!(g.game().held_safe().state, GameState::Halt);
+        s.command(&mut g, Command::BallPlacementBlue, 0.1);
+        assert_eq!(
+            g.game().held_safe().state,
+            GameState::BallPlacement(Owner::Ours)
+        );
     }
 
     #[test]

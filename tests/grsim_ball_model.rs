@@ -1,0 +1,47 @@
+//! `config/grsim.toml` models grSim's ball: stop distance within 3 % of grSim's measured table
+//! (protocols.md, "How grSim behaves": a ball put down moving, noise off) at 1, 2, 4 and 6 m/s,
+//! and stop time within 3 % at 2, 4 and 6 m/s. (The built-in ball fails it: 6.21 m at 4 m/s.)
+
+use std::path::PathBuf;
+use tikitaka::config::Config;
+use tikitaka::geometry::Vec2;
+use tikitaka::physics::StraightBall;
+
+/// (start speed m/s, stops after m, stops after s), measured in grSim.
+const GRSIM: [(f32, f32, f32); 4] = [
+    (1.0, 0.372, 0.98),
+    (2.0, 1.471, 2.00),
+    (4.0, 5.873, 4.03),
+    (6.0, 13.213, 6.07),
+];
+
+fn grsim_config() -> Config {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/grsim.toml");
+    Config::load(&[path]).expect("config/grsim.toml loads")
+}
+
+#[test]
+fn the_grsim_profile_stops_the_ball_where_grsim_does() {
+    let params = grsim_config().ball_params();
+    for (v0, distance, time) in GRSIM {
+        let ball = StraightBall::kicked(&params, Vec2::zeros(), Vec2::new(v0, 0.0));
+        let d_err = ball.stop_distance() / distance - 1.0;
+        assert!(
+            d_err.abs() <= 0.03,
+            "{v0} m/s: stops after {:.3} m, grSim {distance} m ({:+.1} %)",
+            ball.stop_distance(),
+            100.0 * d_err
+        );
+        // At 1 m/s the table's time is rounded to 0.01 s of a 1 s roll and the slide is short
+        // and steep; the distance holds it there.
+        if v0 >= 2.0 {
+            let t_err = ball.stop_time() / time - 1.0;
+            assert!(
+                t_err.abs() <= 0.03,
+                "{v0} m/s: stops after {:.2} s, grSim {time} s ({:+.1} %)",
+                ball.stop_time(),
+                100.0 * t_err
+            );
+        }
+    }
+}
