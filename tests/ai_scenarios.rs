@@ -343,3 +343,96 @@ fn a_robot_with_the_ball_on_its_back_turns_with_it_and_scores_quickly() {
     });
     assert!(scored.is_some(), "no goal; ball at {:?}", s.world.ball.pos);
 }
+
+/// The ball is out of our defense area (grown by the ball's radius) and not in our goal.
+fn cleared(s: &Scenario) -> bool {
+    let f = tikitaka::geometry::Field::default();
+    let b = s.world.ball.pos;
+    !f.in_our_defense_area(b, 0.03) && !(b.x < -f.half_length && b.y.abs() < f.goal_width / 2.0)
+}
+
+fn in_our_goal(s: &Scenario) -> bool {
+    let f = tikitaka::geometry::Field::default();
+    let b = s.world.ball.pos;
+    b.x < -f.half_length && b.y.abs() < f.goal_width / 2.0
+}
+
+#[test]
+fn a_ball_at_rest_on_our_goal_line_beside_the_post_is_cleared_within_5_s() {
+    // grSim, third match: the ball lay 4 cm from our goal line just beside the post for 170 s
+    // with one of theirs next to it; our keeper never cleared it.
+    let mut s = Scenario::new(
+        &[(9, Vec2::new(-5.8, 0.0)), (1, Vec2::new(-3.0, 1.0))],
+        &[(3, Vec2::new(-5.55, -1.35)), (4, Vec2::new(-3.0, -2.0))],
+        Vec2::new(-5.96, -1.09),
+        Vec2::zeros(),
+    );
+    let t = s.run_until(&ctx(Situation::Running), 5.0, cleared);
+    assert!(
+        t.is_some(),
+        "still in our defense area after 5 s: ball {:?}, keeper {:?}",
+        s.world.ball.pos,
+        s.robot(TeamColor::Blue, 9).pos
+    );
+    // And it does not end up in our own goal afterwards.
+    assert!(s.run_until(&ctx(Situation::Running), 2.0, in_our_goal).is_none());
+}
+
+#[test]
+fn a_ball_at_rest_deep_in_our_defense_area_is_cleared_away_from_goal() {
+    for ball in [
+        Vec2::new(-5.9, 0.3),
+        Vec2::new(-5.4, 0.8),
+        Vec2::new(-4.5, -1.6),
+        Vec2::new(-5.97, 1.7),
+    ] {
+        let mut s = Scenario::new(
+            &[(9, Vec2::new(-5.85, 0.0))],
+            &[(3, ball + Vec2::new(0.25, 0.1))],
+            ball,
+            Vec2::zeros(),
+        );
+        let t = s.run_until(&ctx(Situation::Running), 5.0, cleared);
+        assert!(
+            t.is_some(),
+            "ball from {ball:?} not cleared within 5 s: at {:?}",
+            s.world.ball.pos
+        );
+        assert!(
+            s.run_until(&ctx(Situation::Running), 2.0, in_our_goal).is_none(),
+            "ball from {ball:?} went into our goal"
+        );
+    }
+}
+
+#[test]
+fn a_loose_ball_near_our_goal_is_played_by_the_nearest_of_ours() {
+    // grSim, fifth match: the ball lay still 2 m and 4 m from our goal with one of ours 0.2–0.4 m
+    // from it; nobody played it and their attacker walked up and scored.
+    for (ours, ball) in [
+        (Vec2::new(-3.87, -1.15), Vec2::new(-3.6, -1.0)),
+        (Vec2::new(-2.70, 3.12), Vec2::new(-2.4, 3.0)),
+    ] {
+        let theirs = ball + Vec2::new(1.2, 0.2);
+        let mut s = Scenario::new(
+            &[
+                (9, Vec2::new(-5.8, 0.0)),
+                (1, ours),
+                (2, Vec2::new(-1.0, -2.0)),
+                (3, Vec2::new(0.5, 1.5)),
+            ],
+            &[(5, theirs)],
+            ball,
+            Vec2::zeros(),
+        );
+        let touched = s.run_until(&ctx(Situation::Running), 1.5, |s| {
+            s.events
+                .iter()
+                .any(|(_, e)| matches!(e, WorldEvent::Touch { team: TeamColor::Blue, .. }))
+        });
+        assert!(
+            touched.is_some(),
+            "nobody of ours touched the ball at {ball:?} within 1.5 s"
+        );
+    }
+}

@@ -408,12 +408,19 @@ pub fn goalie(
     // `KEEPER_BALL_MARGIN`): clear it towards the side of the field.
     if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && ball.vel.norm() < 0.6 {
         let side = if ball.pos.y >= 0.0 { 1.0 } else { -1.0 };
-        let dir = Vec2::new(1.0, 0.6 * side);
+        let dir = Vec2::new(1.0, 0.6 * side).normalize();
         let kick = Kick {
             mode: KickMode::Chip,
             speed: ctx.config.kick.chip_max_speed.min(4.0),
         };
-        return kick_ball(ctx, robot, ball, dir, Some(kick), true, &[], limits);
+        if keeper_can_get_behind(ctx, ball.pos, dir) || ball_at_kicker(ctx, robot, ball) {
+            return kick_ball(ctx, robot, ball, dir, Some(kick), true, &[], limits);
+        }
+        // On the goal line or against a post the point behind the ball lies where the keeper
+        // cannot go: take the ball on the dribbler from a side it can reach; with the ball at
+        // the kicker the branch above turns with it and clears.
+        let reach = approach_from_field(ctx, ball.pos, dir);
+        return kick_ball(ctx, robot, ball, reach, None, true, &[], limits);
     }
     // Otherwise: on the bisector-ish line from the goal centre to the ball.
     let to_ball = ball.pos - goal;
@@ -433,6 +440,32 @@ pub fn goalie(
         obstacles,
         limits,
     )
+}
+
+/// Whether the keeper's centre can stand where `kick_ball` lines up to kick the ball at `ball`
+/// along `dir`: within the usable run-off (`motion::clamp_to_field`), clear of our goal's posts
+/// and walls.
+fn keeper_can_get_behind(ctx: &SkillContext, ball: Vec2, dir: Vec2) -> bool {
+    let f = ctx.field;
+    let behind = ball - dir * (ctx.touch_distance() + 0.12);
+    let run_off = f.boundary_width * 0.5 - 0.02;
+    let inside = behind.x >= -f.half_length - run_off && behind.y.abs() <= f.half_width + run_off;
+    // The posts and side walls: a robot centre needs its radius and a little more from them.
+    let clear = ctx.config.robot.radius + 0.05;
+    let by_goal =
+        behind.x < -f.half_length + clear && behind.y.abs() < f.goal_width / 2.0 + clear;
+    inside && !by_goal
+}
+
+/// The approach direction nearest `dir` (10° steps, up to 90° either way) along which the
+/// keeper can get behind the ball; straight up the field when none.
+fn approach_from_field(ctx: &SkillContext, ball: Vec2, dir: Vec2) -> Vec2 {
+    let a0 = angle_of(dir);
+    (0..=9)
+        .flat_map(|k| [1.0f32, -1.0].map(|s| a0 + s * k as f32 * 10f32.to_radians()))
+        .map(|a| Vec2::new(a.cos(), a.sin()))
+        .find(|d| d.x > 0.0 && keeper_can_get_behind(ctx, ball, *d))
+        .unwrap_or(Vec2::new(1.0, 0.0))
 }
 
 /// A defender's spot: where the line from our goal centre to the ball leaves our defense area
