@@ -65,7 +65,7 @@ fn main() {
     }
     let pct = |p: f64| t[((t.len() - 1) as f64 * p).round() as usize] as f64 / 1000.0;
     println!(
-        "full tick (11 v 11, sweep included), {} ticks: p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms",
+        "full tick (11 v 11, sweep on its worker thread as in run), {} ticks: p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms",
         t.len(),
         pct(0.5),
         pct(0.99),
