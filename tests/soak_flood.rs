@@ -56,6 +56,11 @@ fn two_minute_soak_keeps_memory_and_commands() {
         let t = &r[team];
         assert!(t["ticks"].as_u64().unwrap() > 60 * 100, "{team} ticked too rarely: {r}");
         assert_eq!(t["robots_left_without_command"], 0, "{team}: {r}");
+        // No tick as long as a frame (the sweep runs on its worker). The command's own limit
+        // is 5 ms (`--max-tick-ms`); a CI machine shares its 2 cores with the flood test and
+        // the simulator, so hold it to the frame here.
+        let worst = t["worst_tick_ms"].as_f64().unwrap();
+        assert!(worst < 1000.0 / 60.0, "{team}: a tick took {worst} ms: {r}");
     }
     assert!(r["rss_growth_mb"].as_f64().unwrap() <= 5.0, "memory grew: {r}");
     assert!(out.status.success(), "{r}");

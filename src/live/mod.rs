@@ -225,7 +225,16 @@ pub async fn run_with_totals(
                 let sent = commands.with_kicker_speeds(config.kick.efficiency);
                 radio.send(&sent, now, |id| world.our_robot(id).map(|r| r.orientation)).await;
                 radio.poll_replies();
-                let late = scheduled.elapsed() > period;
+                let behind = scheduled.elapsed();
+                let late = behind > period;
+                if late {
+                    tracing::debug!(
+                        "command frame sent {:.1} ms after its tick was due ({:.1} s into the run, this tick {:.2} ms)",
+                        behind.as_secs_f64() * 1e3,
+                        started.elapsed().as_secs_f64(),
+                        tick_us as f64 / 1e3
+                    );
+                }
                 stats.late += late as u32;
                 // A robot we see but do not command would keep its last wheel speeds (or, in
                 // grSim, stop dead): count it.

@@ -18,7 +18,7 @@ const SHOT_SPEED: f32 = 6.0;
 
 /// What the referee allows now, from this team's side.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Mode {
+pub(crate) enum Mode {
     Halt,
     /// STOP, or the opponent's set piece before the ball moved: keep away from the ball.
     KeepAway {
@@ -53,7 +53,9 @@ impl BaselineAi {
         }
     }
 
-    fn mode(&mut self, world: &World, referee: &Referee) -> Mode {
+    /// What the referee allows now (also used by the sparring teams, which play like the
+    /// baseline outside of open play).
+    pub(crate) fn mode(&mut self, world: &World, referee: &Referee) -> Mode {
         let ball = world.ball.map(|b| b.pos).unwrap_or_default();
         if self.last_counter != Some(referee.command_counter) {
             self.last_counter = Some(referee.command_counter);

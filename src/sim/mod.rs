@@ -4,6 +4,7 @@
 pub mod ball;
 pub mod baseline;
 pub mod match_runner;
+pub mod opponents;
 pub mod referee;
 pub mod server;
 pub mod shapes;

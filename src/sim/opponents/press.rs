@@ -1,0 +1,248 @@
+//! `press`: pressure on the ball, man marking, a wall, hard shots from range.
+//!
+//! In open play, per tick (normalized frame, own goal at −x):
+//! - the keeper (id 0) plays as our keeper does (`ai::skills::goalie`: on the line between ball
+//!   and goal, on a shot's path, clearing a slow ball out of its area);
+//! - the field robot that reaches the ball first plays it: a hard flat shot (6 m/s) at the open
+//!   part of the goal when within [`SHOT_RANGE`], a long chip forward when an opponent is close,
+//!   else a flat pass to the most advanced teammate ahead of the ball;
+//! - the second fastest closes down the ball from the side of its own goal;
+//! - three form a wall where the line from their goal to the ball meets their defense area;
+//! - the rest mark the opponents nearest their goal, man to man, on the ball side of each.
+
+use crate::ai::motion::{MoveLimits, Obstacle};
+use crate::ai::skills::{self, SkillContext, angle_of};
+use crate::command::{Commands, Kick, RobotCommand};
+use crate::config::{Config, KickMode, TeamColor};
+use crate::geometry::{Field, Vec2};
+use crate::proto::Referee;
+use crate::sim::baseline::{BaselineAi, Mode};
+use crate::sim::team::TeamAi;
+use crate::world::{Ball, Robot, World};
+
+/// Shots from up to this far from the opponent goal (m).
+pub const SHOT_RANGE: f32 = 6.0;
+/// Flat shot speed (m/s).
+const SHOT_SPEED: f32 = 6.0;
+/// An opponent this close to the ball (m) is pressure: clear long.
+const PRESSURE: f32 = 0.7;
+/// Wall robots: how far outside the defense area, and their spacing along it (m).
+const WALL_GAP: f32 = 0.2;
+const WALL_SPACING: f32 = 0.22;
+/// A marker stands this far from its man, towards the ball (m).
+const MARK_DISTANCE: f32 = 0.35;
+
+pub struct PressAi {
+    config: Config,
+    /// Referee compliance outside open play.
+    rules: BaselineAi,
+}
+
+impl PressAi {
+    pub fn new(color: TeamColor, config: &Config) -> Self {
+        Self {
+            config: config.clone(),
+            rules: BaselineAi::new(color, config),
+        }
+    }
+}
+
+impl TeamAi for PressAi {
+    fn name(&self) -> &str {
+        "press"
+    }
+
+    fn tick(&mut self, world: &World, referee: &Referee) -> Commands {
+        if self.rules.mode(world, referee) != Mode::Play {
+            return self.rules.tick(world, referee);
+        }
+        let Some(ball) = world.ball else {
+            return Commands::stop_all(world.ours.iter().map(|r| r.id));
+        };
+        let field = world.field;
+        let config = &self.config;
+        let period = 1.0 / config.radio.rate_hz as f32;
+        let limits = MoveLimits {
+            vel_max: config.robot.vel_max,
+            acc_max: config.robot.acc_max,
+            clearance: config.robot.radius + 0.03,
+            period,
+        };
+        let ctx = SkillContext {
+            config,
+            field: &field,
+            ball_params: config.ball_params(),
+            limits,
+            period,
+        };
+        let mut out = Vec::with_capacity(world.ours.len());
+        let keeper = world.ours.iter().find(|r| r.id == 0);
+        if let Some(k) = keeper {
+            out.push(skills::goalie(&ctx, k, Some(&ball), &[], &limits));
+        }
+        // Field robots by the time they need to reach the ball.
+        let mut field_robots: Vec<(&Robot, f32)> = world
+            .ours
+            .iter()
+            .filter(|r| r.id != 0)
+            .map(|r| {
+                let t = crate::physics::time_2d(r.pos, r.vel, ball.pos, limits.vel_max, limits.acc_max);
+                (r, t)
+            })
+            .collect();
+        field_robots.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.id.cmp(&b.0.id)));
+        let mut rest: Vec<&Robot> = field_robots.iter().map(|(r, _)| *r).collect();
+        let ball_in_area =
+            field.in_our_defense_area(ball.pos, 0.1) || field.in_their_defense_area(ball.pos, 0.1);
+        if !rest.is_empty() {
+            let chaser = rest.remove(0);
+            let obs = obstacles(world, chaser.id, &field, &ctx, false);
+            out.push(if ball_in_area {
+                // Not into a defense area after the ball: wait at its edge.
+                let spot = out_of_defense_areas(&field, ball.pos);
+                skills::go_to(&ctx, chaser, spot, angle_of(ball.pos - chaser.pos), &obs, &limits)
+            } else {
+                play_ball(&ctx, world, chaser, &ball, &obs)
+            });
+        }
+        if !rest.is_empty() {
+            // Close down from the side of our own goal, off the ball.
+            let second = rest.remove(0);
+            let goal = field.our_goal();
+            let cover = ball.pos + (goal - ball.pos).normalize() * 0.55;
+            let obs = obstacles(world, second.id, &field, &ctx, true);
+            let spot = out_of_defense_areas(&field, cover);
+            out.push(skills::go_to(&ctx, second, spot, angle_of(ball.pos - second.pos), &obs, &limits));
+        }
+        // The wall: the three nearest their spots.
+        let wall_spots: Vec<Vec2> = [-1.0f32, 0.0, 1.0]
+            .iter()
+            .map(|k| skills::defender_spot(&field, ball.pos, WALL_GAP, k * WALL_SPACING))
+            .collect();
+        for spot in wall_spots {
+            let Some((i, _)) = rest
+                .iter()
+                .enumerate()
+                .min_by(|a, b| (a.1.pos - spot).norm().total_cmp(&(b.1.pos - spot).norm()))
+            else {
+                break;
+            };
+            let r = rest.remove(i);
+            let obs = obstacles(world, r.id, &field, &ctx, true);
+            out.push(skills::go_to(&ctx, r, spot, angle_of(ball.pos - r.pos), &obs, &limits));
+        }
+        // Markers: the opponents nearest our goal, except the one on the ball.
+        let holder = world
+            .theirs
+            .iter()
+            .min_by(|a, b| (a.pos - ball.pos).norm().total_cmp(&(b.pos - ball.pos).norm()))
+            .map(|r| r.id);
+        let mut men: Vec<&Robot> = world
+            .theirs
+            .iter()
+            .filter(|r| Some(r.id) != holder && !field.in_their_defense_area(r.pos, 0.3))
+            .collect();
+        men.sort_by(|a, b| a.pos.x.total_cmp(&b.pos.x).then(a.id.cmp(&b.id)));
+        for man in men {
+            let Some((i, _)) = rest
+                .iter()
+                .enumerate()
+                .min_by(|a, b| (a.1.pos - man.pos).norm().total_cmp(&(b.1.pos - man.pos).norm()))
+            else {
+                break;
+            };
+            let r = rest.remove(i);
+            let towards_ball = (ball.pos - man.pos).try_normalize(1e-6).unwrap_or(Vec2::new(1.0, 0.0));
+            let spot = out_of_defense_areas(&field, man.pos + towards_ball * MARK_DISTANCE);
+            let obs = obstacles(world, r.id, &field, &ctx, true);
+            out.push(skills::go_to(&ctx, r, spot, angle_of(ball.pos - r.pos), &obs, &limits));
+        }
+        // More robots than men: hold the midfield.
+        for (k, r) in rest.into_iter().enumerate() {
+            let spot = Vec2::new(-1.0, (k as f32 - 1.0) * 1.5);
+            let obs = obstacles(world, r.id, &field, &ctx, true);
+            out.push(skills::go_to(&ctx, r, spot, angle_of(ball.pos - r.pos), &obs, &limits));
+        }
+        Commands { robots: out }
+    }
+}
+
+/// The ball holder: shoot from range, clear long under pressure, else pass forward.
+fn play_ball(ctx: &SkillContext, world: &World, r: &Robot, ball: &Ball, obs: &[Obstacle]) -> RobotCommand {
+    let field = world.field;
+    let goal = field.their_goal();
+    let from = ball.pos;
+    let pressed = world
+        .theirs
+        .iter()
+        .any(|o| (o.pos - from).norm() < PRESSURE);
+    let (dir, kick) = if (goal - from).norm() <= SHOT_RANGE {
+        let aim = skills::best_shot(world, from, Some(r.id)).map_or(goal, |(p, _)| p);
+        (aim - from, Kick { mode: KickMode::Flat, speed: SHOT_SPEED })
+    } else if pressed {
+        let side = if from.y >= 0.0 { 1.0 } else { -1.0 };
+        let aim = Vec2::new(field.half_length - 2.0, side * field.half_width * 0.5);
+        (
+            aim - from,
+            Kick { mode: KickMode::Chip, speed: ctx.config.kick.chip_max_speed },
+        )
+    } else {
+        match world
+            .ours
+            .iter()
+            .filter(|m| m.id != r.id && m.id != 0 && m.pos.x > from.x + 0.5)
+            .max_by(|a, b| a.pos.x.total_cmp(&b.pos.x).then(b.id.cmp(&a.id)))
+        {
+            Some(m) => {
+                let d = (m.pos - from).norm();
+                (m.pos - from, Kick { mode: KickMode::Flat, speed: (1.0 + 0.6 * d).clamp(2.5, 5.0) })
+            }
+            None => (
+                goal - from,
+                Kick { mode: KickMode::Chip, speed: ctx.config.kick.chip_max_speed },
+            ),
+        }
+    };
+    skills::kick_ball(ctx, r, ball, dir, Some(kick), true, obs, &ctx.limits)
+}
+
+/// Both defense areas (rules: no field robot inside) and, for robots off the ball, the other
+/// robots.
+fn obstacles(world: &World, id: u32, field: &Field, ctx: &SkillContext, robots: bool) -> Vec<Obstacle> {
+    let m = ctx.limits.clearance;
+    let hl = field.half_length;
+    let hw = field.defense_width / 2.0;
+    let mut obs = vec![
+        Obstacle::Rect {
+            min: Vec2::new(-hl - 1.0, -hw - m),
+            max: Vec2::new(-hl + field.defense_depth + m, hw + m),
+        },
+        Obstacle::Rect {
+            min: Vec2::new(hl - field.defense_depth - m, -hw - m),
+            max: Vec2::new(hl + 1.0, hw + m),
+        },
+    ];
+    if robots {
+        let r = 2.0 * ctx.config.robot.radius;
+        obs.extend(
+            world
+                .ours
+                .iter()
+                .filter(|o| o.id != id)
+                .chain(world.theirs.iter())
+                .map(|o| Obstacle::Circle { center: o.pos, radius: r }),
+        );
+    }
+    obs
+}
+
+/// `p` moved out of both defense areas (and a margin) along x.
+fn out_of_defense_areas(f: &Field, p: Vec2) -> Vec2 {
+    let margin = 0.25;
+    let edge = f.half_length - f.defense_depth - margin;
+    let mut p = p;
+    if p.x.abs() > edge && p.y.abs() < f.defense_width / 2.0 + margin {
+        p.x = edge.copysign(p.x);
+    }
+    p
+}
