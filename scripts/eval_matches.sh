@@ -4,16 +4,18 @@
 #
 #   S0=41 S1=400 scripts/eval_matches.sh            # ≈ 7 min on 2 cores
 #   BIN=/tmp/old/tikitaka OUT=/tmp/ev_old S0=41 S1=400 scripts/eval_matches.sh
+#   YELLOW=press S0=1 S1=40 scripts/eval_matches.sh   # against another sparring team
 #
 # Matches are deterministic per seed but chaotic: compare variants over hundreds of seeds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export S0="${S0:-1}" S1="${S1:-20}" OUT="${OUT:-/tmp/tikitaka-eval}"
 BIN="${BIN:-target/release/tikitaka}"
+YELLOW="${YELLOW:-baseline}"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp/tikitaka-xdg}"
 mkdir -p "$OUT" "$XDG_RUNTIME_DIR"
 for s in $(seq "$S0" "$S1"); do
-  ("$BIN" match --seconds 300 --seed "$s" --json > "$OUT/$s.json" 2>/dev/null) &
+  ("$BIN" match --seconds 300 --seed "$s" --yellow "$YELLOW" --json > "$OUT/$s.json" 2>/dev/null) &
   if (( (s - S0) % 2 == 1 )); then wait; fi
 done
 wait

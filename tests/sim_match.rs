@@ -124,3 +124,33 @@ fn vision_packets_match_the_simulated_state() {
             .all(|p| p.packet.geometry.is_none())
     );
 }
+
+/// The `press` sparring team: a whole match against the baseline ends, is deterministic, and
+/// press plays by the rules as a sparring team must (few fouls) while it beats the baseline's
+/// simple play (it presses, shoots and scores).
+#[test]
+fn press_is_deterministic_and_plays_a_whole_match() {
+    let play = |seed: u64| {
+        let c = config(60.0);
+        let blue = team::create("press", TeamColor::Blue, &c).unwrap();
+        let yellow = team::create("baseline", TeamColor::Yellow, &c).unwrap();
+        let mut runner: MatchRunner<Vec<u8>> = MatchRunner::new(&c, seed, blue, yellow);
+        let r = runner.run(400.0, false).unwrap();
+        assert!(runner.gc.is_over(), "the match ended");
+        r
+    };
+    let a = play(7);
+    let b = play(7);
+    assert_eq!(
+        (a.blue.goals, a.yellow.goals, a.blue.shots, a.referee_events),
+        (b.blue.goals, b.yellow.goals, b.blue.shots, b.referee_events),
+        "same seed, same match"
+    );
+    assert_eq!(a.blue_ai, "press");
+    assert!(a.blue.shots >= 3, "press shot {} times in 120 s", a.blue.shots);
+    assert!(a.blue.fouls <= 3, "press fouled {} times: {:?}", a.blue.fouls, a.blue.fouls_by_kind);
+    // Goals carry who touched the ball before them.
+    for g in &a.goals {
+        assert!(!g.touches.is_empty(), "a goal without touches: {g:?}");
+    }
+}

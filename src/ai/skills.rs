@@ -360,6 +360,8 @@ pub fn best_shot(world: &World, from: Vec2, exclude: Option<u32>) -> Option<(Vec
 /// Balls this close (m) outside our defense area are the keeper's: field robots leave them
 /// alone (they could not get behind them without entering the area).
 pub const KEEPER_BALL_MARGIN: f32 = 0.05;
+/// A ball in our defense area slower than this (m/s) is the keeper's to play.
+pub const KEEPER_SLOW_BALL: f32 = 0.6;
 
 /// The goalkeeper: on the line between ball and goal centre, on the ball's path when a shot
 /// comes, clearing a slow ball out of the defense area.
@@ -388,6 +390,8 @@ pub fn goalie(
             let path = cross - ball.pos;
             let k =
                 ((robot.pos - ball.pos).dot(&path) / path.norm_squared().max(1e-6)).clamp(0.0, 1.0);
+            // The first point of the path the keeper reaches before the ball, in front of the
+            // line (a ball met on the line is half in); else the path's point nearest it.
             let mut target = ball.pos + path * k;
             target.x = target
                 .x
@@ -406,7 +410,7 @@ pub fn goalie(
     }
     // A slow ball in our defense area, or so close to it that no field robot plays it (see
     // `KEEPER_BALL_MARGIN`): clear it towards the side of the field.
-    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && ball.vel.norm() < 0.6 {
+    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && ball.vel.norm() < KEEPER_SLOW_BALL {
         let side = if ball.pos.y >= 0.0 { 1.0 } else { -1.0 };
         let dir = Vec2::new(1.0, 0.6 * side).normalize();
         let kick = Kick {
@@ -587,3 +591,4 @@ mod tests {
         assert!(one_touch_shot(&ctx, &world, &robot, &from_behind, &[], &ctx.limits).is_none());
     }
 }
+

@@ -20,10 +20,10 @@ pub struct MatchArgs {
     /// Play at wall-clock speed instead of as fast as possible.
     #[arg(long)]
     pub realtime: bool,
-    /// Blue team AI: "ai" or "baseline".
+    /// Blue team AI: "ai" (ours), "baseline" or "press" (sparring teams).
     #[arg(long, default_value = "ai")]
     pub blue: String,
-    /// Yellow team AI: "ai" or "baseline".
+    /// Yellow team AI: "ai" (ours), "baseline" or "press" (sparring teams).
     #[arg(long, default_value = "baseline")]
     pub yellow: String,
     /// Record vision and referee messages into an SSL log file (.gz compresses it).
@@ -127,10 +127,18 @@ pub fn json(r: &MatchReport) -> serde_json::Value {
         "fouls": { "blue": fouls(&r.blue), "yellow": fouls(&r.yellow) },
         "teams": { "blue": r.blue_ai, "yellow": r.yellow_ai },
         "referee_events": r.referee_events,
+        "goals": r.goals,
         "sim_seconds": r.sim_seconds,
         "wall_seconds": r.wall_seconds,
         "speedup": r.speedup,
     })
+}
+
+fn color_name(c: crate::config::TeamColor) -> &'static str {
+    match c {
+        crate::config::TeamColor::Blue => "blue",
+        crate::config::TeamColor::Yellow => "yellow",
+    }
 }
 
 /// The winner line: who won, or a draw.
@@ -172,6 +180,29 @@ fn text(r: &MatchReport) -> String {
             } else {
                 format!(" ({})", kinds.join(", "))
             }
+        );
+    }
+    for g in &r.goals {
+        let touches: Vec<String> = g
+            .touches
+            .iter()
+            .rev()
+            .map(|t| {
+                format!(
+                    "{} {} at ({:.1}, {:.1}) {:.1} s before",
+                    color_name(t.team),
+                    t.robot,
+                    t.ball[0],
+                    t.ball[1],
+                    g.time - t.time
+                )
+            })
+            .collect();
+        s += &format!(
+            "  goal {:>5.1} s by {}; last touches: {}\n",
+            g.time,
+            color_name(g.by),
+            if touches.is_empty() { "none".into() } else { touches.join(", ") }
         );
     }
     s += "        (shots: kicks aimed between the opponent's posts, on target or not; possession: share of \

@@ -126,10 +126,12 @@ pub fn sweep(
         println!("GPU unavailable: {why}");
     }
     println!(
-        "backend {}  actions {}  robots {}  feasible {}",
+        "backend {}: {} kicks swept (modes x directions x speeds), {} robots besides the kicker ({} ours, {} theirs), {} feasible passes",
         result.backend.name(),
         result.outcomes.len(),
         scene.world.ours.len() + scene.world.theirs.len() - 1,
+        scene.world.ours.len().saturating_sub(1),
+        scene.world.theirs.len(),
         result.cacops.len()
     );
     println!(
@@ -149,18 +151,21 @@ pub fn sweep(
             m / median
         );
     }
-    println!("best CACOPs (provisional linear score):");
+    println!(
+        "best feasible passes (CACOPs), ranked by the sweep's built-in linear score (the team ranks them with its own scorer):"
+    );
+    println!("   kick #  mode  direction          speed     receiver      gets it after        at (x, y) m     score");
     for c in best {
         println!(
-            "  {:>5} {:?} dir {:>3} ({:>6.1} deg) {:.2} m/s -> robot {} at k {} ({:.3} s) point ({:.2}, {:.2}) score {:.3}",
+            "  {:>6}  {:<5} {:>3} ({:>6.1} deg)  {:.2} m/s -> our robot {:>2}  {:.3} s (step {:>3})  ({:>5.2}, {:>5.2})  {:.3}",
             c.action_index,
-            c.action.mode,
+            format!("{:?}", c.action.mode).to_lowercase(),
             c.action.dir_index,
             c.action.angle.to_degrees(),
             c.action.speed,
             c.receiver,
-            c.k,
             c.time,
+            c.k,
             c.point[0],
             c.point[1],
             provisional_score(&c.features)

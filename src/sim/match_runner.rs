@@ -71,10 +71,36 @@ pub struct TeamFigures {
     pub possession_seconds: f64,
 }
 
+/// One touch of the ball, for the goal records.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct TouchRecord {
+    pub time: f64,
+    pub team: TeamColor,
+    pub robot: u32,
+    /// The ball where it was touched (global frame, m).
+    pub ball: [f32; 2],
+}
+
+/// A goal and the touches before it, so a summary can say how it came about.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct GoalRecord {
+    pub time: f64,
+    /// The team that scored.
+    pub by: TeamColor,
+    /// The last touches before the goal, oldest first (at most [`TOUCHES_PER_GOAL`]).
+    pub touches: Vec<TouchRecord>,
+}
+
+/// Touches kept per goal record.
+pub const TOUCHES_PER_GOAL: usize = 4;
+
 /// Shot and pass bookkeeping from the world's kick and touch events.
 #[derive(Default)]
 struct Stats {
     teams: [TeamFigures; 2],
+    /// The latest touches, newest last (a new robot's touch only: a dribble is one touch).
+    touches: std::collections::VecDeque<TouchRecord>,
+    goals: Vec<GoalRecord>,
     /// A pass on its way: who kicked it.
     pass_in_flight: Option<(TeamColor, u32)>,
     last_touch: Option<(TeamColor, u32)>,
@@ -102,6 +128,17 @@ impl Stats {
                             }
                             self.pass_in_flight = None;
                         }
+                    }
+                    if self.last_touch != Some((team, id)) {
+                        if self.touches.len() == TOUCHES_PER_GOAL {
+                            self.touches.pop_front();
+                        }
+                        self.touches.push_back(TouchRecord {
+                            time: world.time,
+                            team,
+                            robot: id,
+                            ball: [world.ball.pos.x, world.ball.pos.y],
+                        });
                     }
                     self.last_touch = Some((team, id));
                 }
@@ -171,6 +208,8 @@ pub struct MatchReport {
     pub wall_seconds: f64,
     pub speedup: f64,
     pub referee_events: usize,
+    /// Every goal with the touches before it.
+    pub goals: Vec<GoalRecord>,
 }
 
 pub struct MatchRunner<W: Write> {
@@ -272,7 +311,18 @@ impl<W: Write> MatchRunner<W> {
             events.extend(self.world.take_events());
         }
         self.stats.on_events(&events, &self.world, &self.gc);
-        for action in self.gc.update(&self.world, &events) {
+        let known = self.gc.events.len();
+        let actions = self.gc.update(&self.world, &events);
+        for e in &self.gc.events[known..] {
+            if let RefEventKind::Goal { by } = e.kind {
+                self.stats.goals.push(GoalRecord {
+                    time: e.time,
+                    by,
+                    touches: self.stats.touches.iter().copied().collect(),
+                });
+            }
+        }
+        for action in actions {
             match action {
                 RefAction::PlaceBall(p) => self.world.teleport_ball(p, Vec2::zeros()),
                 RefAction::SwapSides => {
@@ -358,6 +408,7 @@ impl<W: Write> MatchRunner<W> {
                 f64::INFINITY
             },
             referee_events: self.gc.events.len(),
+            goals: self.stats.goals.clone(),
         }
     }
 }
