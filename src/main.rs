@@ -73,7 +73,7 @@ enum Command {
     /// Train the pass scorer (deep Q-learning in self-play, or offline from SSL logs).
     #[command(subcommand)]
     Train(tikitaka::cli::train::TrainCommand),
-    /// Experiments: `eval 4v4` (the paper's passing test), `eval passscore` (Fig. 6), `eval match` (MLP vs linear scorer).
+    /// Experiments: `eval 4v4` (the paper's passing test), `eval passscore` (Fig. 6), `eval match` (MLP vs linear scorer), `eval ladder` (vs the sparring teams).
     #[command(subcommand)]
     Eval(tikitaka::cli::eval::EvalCommand),
 }

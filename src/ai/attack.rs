@@ -111,26 +111,47 @@ pub fn decide(
             point,
             speed: config.kick.flat_max_speed,
         },
-        _ => {
-            // Clear forward, away from the nearest opponent.
-            let nearest = world
-                .theirs
-                .iter()
-                .min_by(|a, b| (a.pos - from).norm().total_cmp(&(b.pos - from).norm()));
-            let side = match nearest {
-                Some(n) if n.pos.y > from.y => -1.0,
-                _ => 1.0,
-            };
-            let aim = Vec2::new(
-                world.field.half_length - 1.5,
-                side * world.field.half_width * 0.5,
-            );
-            Decision::Clear {
-                dir: (aim - from).normalize(),
-                speed: config.kick.chip_max_speed.min(4.0),
-            }
-        }
+        _ => clearance(world, leader, ball, config),
     }
+}
+
+/// Opponents nearer the ball than this (m) press the leader: it clears the way it faces.
+pub const PRESSED_WITHIN: f32 = 1.2;
+
+/// Nothing to pass to and no shot: chip it forward. Unpressed, towards the far half away from
+/// the nearest opponent; pressed, the first-time way: the forward direction nearest to the one
+/// the leader already comes from, so it kicks before the opponent arrives instead of walking
+/// round the ball.
+pub fn clearance(world: &World, leader: &Robot, ball: &Ball, config: &Config) -> Decision {
+    let from = ball.pos;
+    let nearest = world
+        .theirs
+        .iter()
+        .min_by(|a, b| (a.pos - from).norm().total_cmp(&(b.pos - from).norm()));
+    let side = match nearest {
+        Some(n) if n.pos.y > from.y => -1.0,
+        _ => 1.0,
+    };
+    let aim = Vec2::new(
+        world.field.half_length - 1.5,
+        side * world.field.half_width * 0.5,
+    );
+    let mut dir = (aim - from).normalize();
+    let pressed = nearest.is_some_and(|n| (n.pos - from).norm() < tk("TK_PR", PRESSED_WITHIN));
+    let approach = from - leader.pos;
+    if std::env::var("TK_FT").is_ok() && pressed && approach.norm() > 1e-3 {
+        // Within 70° of straight up the field, as close as possible to the approach.
+        let a = approach.y.atan2(approach.x).clamp(-1.2, 1.2);
+        dir = Vec2::new(a.cos(), a.sin());
+    }
+    Decision::Clear {
+        dir,
+        speed: config.kick.chip_max_speed.min(tk("TK_CS", 4.0)),
+    }
+}
+
+fn tk(name: &str, d: f32) -> f32 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(d)
 }
 
 /// The flat kick speed that makes the ball arrive at distance `d` with about `arrive` m/s

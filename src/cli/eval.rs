@@ -18,6 +18,9 @@ pub enum EvalCommand {
     /// Whole matches in the embedded simulator: the team with the MLP scorer against the same
     /// team with the linear scorer; win rate of the MLP side (draws count half).
     Match(MatchSeriesArgs),
+    /// Our team against each sparring team (baseline, press, …), many matches in parallel:
+    /// results, goals, shots, passes, balls lost by third, balls sent out, fouls by kind.
+    Ladder(super::ladder::LadderArgs),
 }
 
 #[derive(Debug, Clone, clap::Args)]
@@ -110,6 +113,7 @@ pub fn run(cmd: EvalCommand, config: &Config) -> anyhow::Result<()> {
         EvalCommand::FourVsFour(a) => four(a, config),
         EvalCommand::Passscore(a) => passscore(a, config),
         EvalCommand::Match(a) => match_series(a, config),
+        EvalCommand::Ladder(a) => super::ladder::run(&a, config),
     }
 }
 

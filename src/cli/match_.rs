@@ -124,6 +124,14 @@ pub fn json(r: &MatchReport) -> serde_json::Value {
         "shots": { "blue": r.blue.shots, "yellow": r.yellow.shots },
         "passes": { "blue": r.blue.passes, "yellow": r.yellow.passes },
         "possession": { "blue": share(&r.blue), "yellow": share(&r.yellow) },
+        "balls_lost": {
+            "blue": { "own_third": r.blue.balls_lost[0], "middle_third": r.blue.balls_lost[1], "their_third": r.blue.balls_lost[2] },
+            "yellow": { "own_third": r.yellow.balls_lost[0], "middle_third": r.yellow.balls_lost[1], "their_third": r.yellow.balls_lost[2] },
+        },
+        "ball_in_own_half": {
+            "blue": if play_time > 0.0 { r.blue.ball_in_own_half_seconds / play_time } else { 0.0 },
+            "yellow": if play_time > 0.0 { r.yellow.ball_in_own_half_seconds / play_time } else { 0.0 },
+        },
         "fouls": { "blue": fouls(&r.blue), "yellow": fouls(&r.yellow) },
         "teams": { "blue": r.blue_ai, "yellow": r.yellow_ai },
         "referee_events": r.referee_events,

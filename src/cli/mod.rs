@@ -5,6 +5,7 @@
 pub mod eval;
 pub mod flood;
 pub mod heatmap;
+pub mod ladder;
 pub mod log;
 pub mod match_;
 pub mod model;

@@ -46,10 +46,51 @@ struct Stats {
 #[derive(Default, Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RunTotals {
     pub ticks: u64,
+    /// Median and 99th percentile of the tick time over the whole run (10 µs resolution).
+    pub p50_tick_ms: f64,
+    pub p99_tick_ms: f64,
     pub worst_tick_ms: f64,
     pub late_frames: u64,
     /// Ticks in which at least one robot of ours that vision sees got no command.
     pub robots_left_without_command: u64,
+}
+
+/// Tick times over a whole run in a fixed histogram (10 µs bins up to 50 ms), so an hour of
+/// ticks costs no memory growth.
+struct TickHistogram {
+    bins: Vec<u32>,
+    count: u64,
+}
+
+impl TickHistogram {
+    const BIN_US: u32 = 10;
+    const BINS: usize = 5000;
+
+    fn new() -> Self {
+        Self {
+            bins: vec![0; Self::BINS],
+            count: 0,
+        }
+    }
+
+    fn record(&mut self, us: u32) {
+        let i = ((us / Self::BIN_US) as usize).min(Self::BINS - 1);
+        self.bins[i] += 1;
+        self.count += 1;
+    }
+
+    /// The `p` quantile (ms), the upper edge of its bin.
+    fn quantile(&self, p: f64) -> f64 {
+        let want = ((self.count as f64) * p).ceil().max(1.0) as u64;
+        let mut seen = 0u64;
+        for (i, n) in self.bins.iter().enumerate() {
+            seen += *n as u64;
+            if seen >= want {
+                return ((i as u32 + 1) * Self::BIN_US) as f64 / 1000.0;
+            }
+        }
+        0.0
+    }
 }
 
 impl Stats {
@@ -105,8 +146,10 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
     let result = run_with_totals(config, seconds, totals.clone()).await;
     if let Ok(t) = totals.lock() {
         tracing::info!(
-            "run ended: {} ticks, worst tick {:.2} ms, {} command frames late, {} ticks with a robot left without a command",
+            "run ended: {} ticks, tick p50 {:.2} ms p99 {:.2} ms worst {:.2} ms, {} command frames late, {} ticks with a robot left without a command",
             t.ticks,
+            t.p50_tick_ms,
+            t.p99_tick_ms,
             t.worst_tick_ms,
             t.late_frames,
             t.robots_left_without_command
@@ -160,6 +203,7 @@ pub async fn run_with_totals(
     let mut last_referee = Instant::now();
     let mut referee_was_silent = false;
     let mut stats = Stats::default();
+    let mut histogram = TickHistogram::new();
     let mut last_status = Instant::now();
     let started = Instant::now();
     let mut last_commands = Commands::default();
@@ -242,8 +286,13 @@ pub async fn run_with_totals(
                     .ours
                     .iter()
                     .any(|r| commands.robots.iter().all(|c| c.id != r.id));
+                histogram.record(tick_us);
                 if let Ok(mut t) = totals.lock() {
                     t.ticks += 1;
+                    if t.ticks % 60 == 1 {
+                        t.p50_tick_ms = histogram.quantile(0.5);
+                        t.p99_tick_ms = histogram.quantile(0.99);
+                    }
                     t.worst_tick_ms = t.worst_tick_ms.max(tick_us as f64 / 1000.0);
                     t.late_frames += late as u64;
                     t.robots_left_without_command += forgotten as u64;
@@ -286,5 +335,22 @@ pub async fn run_with_totals(
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::TickHistogram;
+
+    #[test]
+    fn tick_quantiles_come_from_the_bins() {
+        let mut h = TickHistogram::new();
+        for us in 1..=1000u32 {
+            h.record(us);
+        }
+        assert!((h.quantile(0.5) - 0.50).abs() < 0.011, "{}", h.quantile(0.5));
+        assert!((h.quantile(0.99) - 0.99).abs() < 0.011, "{}", h.quantile(0.99));
+        h.record(1_000_000);
+        assert_eq!(h.quantile(1.0), 50.0, "beyond the last bin counts in it");
     }
 }

@@ -69,6 +69,13 @@ pub struct TeamFigures {
     pub fouls_by_kind: BTreeMap<&'static str, u32>,
     /// Seconds of ball-in-play time this team touched the ball last.
     pub possession_seconds: f64,
+    /// Balls this team lost to an opponent's touch, by where (thirds of the field from this
+    /// team's own goal: own, middle, theirs).
+    pub balls_lost: [u32; 3],
+    /// Seconds of ball-in-play time the ball was in this team's own half.
+    pub ball_in_own_half_seconds: f64,
+    /// Balls this team touched last before they left the field (goals not counted).
+    pub balls_out: u32,
 }
 
 /// One touch of the ball, for the goal records.
@@ -128,6 +135,15 @@ impl Stats {
                             }
                             self.pass_in_flight = None;
                         }
+                    }
+                    if let Some((prev, _)) = self.last_touch
+                        && prev != team
+                    {
+                        // `prev` lost the ball here; thirds from its own goal.
+                        let f = world.field;
+                        let x = world.ball.pos.x * if gc.on_positive_half(prev) { -1.0 } else { 1.0 };
+                        let third = (((x + f.half_length) / (2.0 * f.half_length) * 3.0) as usize).min(2);
+                        self.teams[team_index(prev)].balls_lost[third] += 1;
                     }
                     if self.last_touch != Some((team, id)) {
                         if self.touches.len() == TOUCHES_PER_GOAL {
@@ -344,6 +360,12 @@ impl<W: Write> MatchRunner<W> {
             if let Some((team, _)) = self.stats.last_touch {
                 self.stats.teams[team_index(team)].possession_seconds += self.tick_dt;
             }
+            let x = self.world.ball.pos.x;
+            for color in [TeamColor::Blue, TeamColor::Yellow] {
+                if (x > 0.0) == self.gc.on_positive_half(color) {
+                    self.stats.teams[team_index(color)].ball_in_own_half_seconds += self.tick_dt;
+                }
+            }
         }
         if self.gc.command() == Command::Stop {
             self.stats.pass_in_flight = None;
@@ -387,6 +409,13 @@ impl<W: Write> MatchRunner<W> {
             }
         }
         for e in &self.gc.events {
+            if let RefEventKind::BallOut {
+                last_touch: Some(team),
+                ..
+            } = e.kind
+            {
+                teams[team_index(team)].balls_out += 1;
+            }
             if let RefEventKind::Foul { team, kind, .. } = e.kind {
                 *teams[team_index(team)]
                     .fouls_by_kind

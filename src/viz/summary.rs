@@ -33,24 +33,31 @@ fn rows(r: &MatchReport) -> Vec<(&'static str, f64, f64)> {
 
 /// Writes the summary of `report` to `out` (PNG).
 pub fn draw_match(report: &MatchReport, out: &Path) -> anyhow::Result<()> {
-    let rows = rows(report);
-    let (w, row_h, top) = (720i32, 44i32, 70i32);
-    let h = top + rows.len() as i32 * row_h + 20;
-    let root = BitMapBackend::new(out, (w as u32, h as u32)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("drawing {}: {e}", out.display());
-    root.fill(&RGBColor(25, 30, 40)).map_err(|e| err(&e))?;
     let title = format!(
         "blue ({}) {} : {} yellow ({})",
         report.blue_ai, report.blue.goals, report.yellow.goals, report.yellow_ai
     );
-    text::draw(&root, &title, (16, 14), 2, &WHITE).map_err(|e| err(&e))?;
     let sub = format!(
         "{}  -  {:.0} s simulated (stoppages included)",
         crate::cli::match_::result_line(report),
         report.sim_seconds
     );
-    text::draw(&root, &sub, (16, 42), 1, &RGBColor(190, 190, 190)).map_err(|e| err(&e))?;
-    let (bar_x0, bar_x1) = (170, w - 90);
+    let rows: Vec<(String, f64, f64)> =
+        rows(report).into_iter().map(|(l, b, y)| (l.to_string(), b, y)).collect();
+    draw_pairs(&title, &sub, &rows, out)
+}
+
+/// Pairs of bars (blue above, yellow below), one row per figure, each row scaled to the larger
+/// of its two values, with the values written beside them; `match --png` and `eval ladder --png`.
+pub fn draw_pairs(title: &str, sub: &str, rows: &[(String, f64, f64)], out: &Path) -> anyhow::Result<()> {
+    let (w, row_h, top) = (760i32, 44i32, 70i32);
+    let h = top + rows.len() as i32 * row_h + 20;
+    let root = BitMapBackend::new(out, (w as u32, h as u32)).into_drawing_area();
+    let err = |e: &dyn std::fmt::Display| anyhow::anyhow!("drawing {}: {e}", out.display());
+    root.fill(&RGBColor(25, 30, 40)).map_err(|e| err(&e))?;
+    text::draw(&root, title, (16, 14), 2, &WHITE).map_err(|e| err(&e))?;
+    text::draw(&root, sub, (16, 42), 1, &RGBColor(190, 190, 190)).map_err(|e| err(&e))?;
+    let (bar_x0, bar_x1) = (250, w - 90);
     for (i, (label, b, y)) in rows.iter().enumerate() {
         let y0 = top + i as i32 * row_h;
         text::draw(&root, label, (16, y0 + 14), 1, &WHITE).map_err(|e| err(&e))?;
@@ -63,7 +70,8 @@ pub fn draw_match(report: &MatchReport, out: &Path) -> anyhow::Result<()> {
                 colour.filled(),
             ))
             .map_err(|e| err(&e))?;
-            text::draw(&root, &format!("{v}"), (bar_x0 + len + 8, yb + 3), 1, &WHITE)
+            let shown = if v.fract() == 0.0 { format!("{v}") } else { format!("{v:.2}") };
+            text::draw(&root, &shown, (bar_x0 + len + 8, yb + 3), 1, &WHITE)
                 .map_err(|e| err(&e))?;
         }
     }
