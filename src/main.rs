@@ -40,6 +40,9 @@ enum Command {
     Match(tikitaka::cli::match_::MatchArgs),
     /// Run the embedded simulator as a grSim-compatible network server.
     Sim(tikitaka::cli::sim::SimArgs),
+    /// Our game controller over the network (grSim or `sim --no-referee`): referee packets,
+    /// goals, outs, ball placement by replacement, fouls; prints the score at the end.
+    Referee(tikitaka::cli::referee::RefereeArgs),
     /// Hold `run` against the embedded simulator for a long time with a referee cycling
     /// through every command: memory growth, worst tick, robots left without commands.
     Soak(tikitaka::cli::soak::SoakArgs),
@@ -201,6 +204,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Match(a) => tikitaka::cli::match_::run(&a, &config)?,
         Command::Sim(a) => tikitaka::cli::sim::run(&a, &config)?,
+        Command::Referee(a) => tikitaka::cli::referee::run(&a, &config)?,
         Command::Soak(a) => tikitaka::cli::soak::run(&a, &config)?,
         Command::Flood(a) => tikitaka::cli::flood::run(&a, &config)?,
         Command::Config => print!("{config}"),

@@ -1,4 +1,4 @@
-//! What a default `tikitaka sim` and `tikitaka run` open to the network: every UDP or TCP
+//! What a default `tikitaka sim`, `tikitaka run` and `tikitaka referee` open to the network: every UDP or TCP
 //! socket they hold must be bound to loopback (or be a multicast receiver bound to its group),
 //! and the multicast groups they join must be joined on `lo` only. Anyone on the network could
 //! otherwise move robots or teleport the ball.
@@ -106,10 +106,11 @@ fn default_sim_and_run_bind_loopback_only() {
     // The defaults, no --config: what a user gets.
     let mut sim = start(&["sim", "--seconds", "8"]);
     let mut run = start(&["run", "--color", "blue", "--seconds", "6"]);
+    let mut referee = start(&["referee", "--seconds", "6"]);
     std::thread::sleep(Duration::from_secs(3));
     let mut problems = Vec::new();
     let mut seen = 0;
-    for (name, child) in [("sim", &sim), ("run", &run)] {
+    for (name, child) in [("sim", &sim), ("run", &run), ("referee", &referee)] {
         let inodes = socket_inodes(child.id());
         let addrs = local_addresses(&inodes);
         seen += addrs.len();
@@ -133,10 +134,10 @@ fn default_sim_and_run_bind_loopback_only() {
             }
         }
     }
-    let _ = sim.kill();
-    let _ = run.kill();
-    let _ = sim.wait();
-    let _ = run.wait();
-    assert!(seen >= 6, "expected the sim's and run's sockets, found {seen}");
+    for child in [&mut sim, &mut run, &mut referee] {
+        let _ = child.kill();
+        let _ = child.wait();
+    }
+    assert!(seen >= 8, "expected the sim's, run's and referee's sockets, found {seen}");
     assert!(problems.is_empty(), "open beyond loopback: {problems:#?}");
 }

@@ -35,6 +35,7 @@ fn recorded() -> &'static Path {
             record: Some(path.clone()),
             png: None,
             json: false,
+            simulator: tikitaka::cli::netmatch::Simulator::Embedded,
         };
         play(&args, &config()).unwrap();
         path

@@ -137,21 +137,17 @@ pub fn clearance(world: &World, leader: &Robot, ball: &Ball, config: &Config) ->
         side * world.field.half_width * 0.5,
     );
     let mut dir = (aim - from).normalize();
-    let pressed = nearest.is_some_and(|n| (n.pos - from).norm() < tk("TK_PR", PRESSED_WITHIN));
+    let pressed = nearest.is_some_and(|n| (n.pos - from).norm() < PRESSED_WITHIN);
     let approach = from - leader.pos;
-    if std::env::var("TK_FT").is_ok() && pressed && approach.norm() > 1e-3 {
+    if pressed && approach.norm() > 1e-3 {
         // Within 70° of straight up the field, as close as possible to the approach.
         let a = approach.y.atan2(approach.x).clamp(-1.2, 1.2);
         dir = Vec2::new(a.cos(), a.sin());
     }
     Decision::Clear {
         dir,
-        speed: config.kick.chip_max_speed.min(tk("TK_CS", 4.0)),
+        speed: config.kick.chip_max_speed.min(4.0),
     }
-}
-
-fn tk(name: &str, d: f32) -> f32 {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(d)
 }
 
 /// The flat kick speed that makes the ball arrive at distance `d` with about `arrive` m/s

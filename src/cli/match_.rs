@@ -35,6 +35,11 @@ pub struct MatchArgs {
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Where to play: in-process (fast), or over the network in real time against our
+    /// simulator (`sim`, started here) or a running grSim (`grsim`, with
+    /// `--config config/grsim.toml`), both teams through `run` and our `referee`.
+    #[arg(long, value_enum, default_value = "embedded")]
+    pub simulator: crate::cli::netmatch::Simulator,
 }
 
 /// Plays the match and returns its report.
@@ -82,6 +87,31 @@ pub fn play(args: &MatchArgs, config: &Config) -> anyhow::Result<MatchReport> {
 
 /// `tikitaka match`: plays and prints the result.
 pub fn run(args: &MatchArgs, config: &Config) -> anyhow::Result<()> {
+    use crate::cli::netmatch::Simulator;
+    if args.simulator != Simulator::Embedded {
+        let (report, totals) = crate::cli::netmatch::play(
+            args.seconds,
+            &args.blue,
+            &args.yellow,
+            args.simulator,
+            config,
+        )?;
+        if args.json {
+            println!(
+                "{}",
+                serde_json::json!({ "referee": report, "blue_run": totals[0], "yellow_run": totals[1] })
+            );
+        } else {
+            crate::cli::referee::print(&report);
+            for (name, t) in [("blue", &totals[0]), ("yellow", &totals[1])] {
+                println!(
+                    "  {name} run: {} ticks, tick p99 {:.2} ms, worst {:.2} ms, {} late command frames",
+                    t.ticks, t.p99_tick_ms, t.worst_tick_ms, t.late_frames
+                );
+            }
+        }
+        return Ok(());
+    }
     let report = play(args, config)?;
     if let Some(png) = &args.png {
         crate::viz::summary::draw_match(&report, png)

@@ -9,6 +9,8 @@ pub mod ladder;
 pub mod log;
 pub mod match_;
 pub mod model;
+pub mod netmatch;
+pub mod referee;
 pub mod sim;
 pub mod soak;
 pub mod sweep;

@@ -1,0 +1,391 @@
+//! `tikitaka referee`: our game controller over the network, for matches in grSim (or in
+//! `tikitaka sim --no-referee`) between any two teams.
+//!
+//! It watches the simulator's vision (multicast, `network.vision_*`), tracks both teams and the
+//! ball in the vision frame, and runs the embedded game controller (`sim::referee`) on that
+//! picture: stages and halves, kickoffs, goals, outs, ball placement, no progress, and the fouls
+//! it can see (defense area, STOP speed and distance, double touch from contacts, keeper holding,
+//! pushing). It sends `Referee` packets (`network.referee_*`, 10 Hz and on every change) and puts
+//! the ball where the game controller wants it with grSim's legacy replacement
+//! (`network.simulator_host:grsim_command_port`), which `tikitaka sim` speaks too; at half
+//! time it carries the robots to the other half the same way. At the end it prints the score,
+//! the fouls and the goals (`--json`: one object).
+//!
+//! Touches are seen, not simulated: a robot whose centre comes within its radius, the ball's
+//! and [`CONTACT_MARGIN`] of the ball touches it.
+
+use crate::config::{Config, TeamColor};
+use crate::io::decode::{Counters, decode_vision};
+use crate::io::multicast::{Endpoint, receiver_std, sender_std};
+use crate::proto::{GrSimBallReplacement, GrSimPacket, GrSimReplacement, GrSimRobotReplacement};
+use crate::sim::referee::{FoulKind, GameController, RefAction, RefEventKind};
+use crate::sim::world::{SimRobot, SimWorld, WorldEvent, robots_per_team};
+use crate::world::Frame;
+use crate::world::tracker::Tracker;
+use anyhow::Context;
+use prost::Message;
+use std::collections::{BTreeMap, BTreeSet};
+use std::time::{Duration, Instant};
+
+/// A robot this much (m) beyond touching distance still counts as touching the ball (vision
+/// noise, the ball rolling off the dribbler).
+pub const CONTACT_MARGIN: f32 = 0.012;
+
+/// Without a single vision frame for this long the referee gives up with an error.
+const NO_VISION_TIMEOUT: Duration = Duration::from_secs(10);
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct RefereeArgs {
+    /// Playing time (wall-clock seconds of the two halves; stoppages and the break on top).
+    #[arg(long, default_value_t = 300.0)]
+    pub seconds: f64,
+    /// Do not move the ball or the robots (a simulator without grSim's replacement port, or a
+    /// real field): placements are left to the teams, or time out.
+    #[arg(long)]
+    pub no_replacement: bool,
+    /// Print the result as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The vision picture as the game controller reads it (global frame), kept in a `SimWorld`
+/// that is never stepped.
+struct Mirror {
+    world: SimWorld,
+    /// Robots touching the ball in the last tick.
+    touching: BTreeSet<(u8, u32)>,
+}
+
+fn color_key(c: TeamColor) -> u8 {
+    match c {
+        TeamColor::Blue => 0,
+        TeamColor::Yellow => 1,
+    }
+}
+
+impl Mirror {
+    /// Copies the tracked world in and returns the new touches.
+    fn update(&mut self, tracked: &crate::world::World, time: f64, ball_radius: f32) -> Vec<WorldEvent> {
+        let w = &mut self.world;
+        w.time = time;
+        let robot_radius = w.body.radius;
+        let n = robots_per_team(w.cfg.division);
+        w.robots = tracked
+            .ours
+            .iter()
+            .map(|r| (TeamColor::Blue, r))
+            .chain(tracked.theirs.iter().map(|r| (TeamColor::Yellow, r)))
+            .filter(|(_, r)| r.id < n)
+            .map(|(team, r)| SimRobot {
+                team,
+                id: r.id,
+                pos: r.pos,
+                vel: r.vel,
+                orientation: r.orientation,
+                angular_vel: r.angular_vel,
+                present: true,
+                input: Default::default(),
+            })
+            .collect();
+        let mut events = Vec::new();
+        let mut touching = BTreeSet::new();
+        if let Some(b) = tracked.ball {
+            w.ball.pos = b.pos;
+            w.ball.vel = b.vel;
+            w.ball.z = b.z;
+            for r in &w.robots {
+                if (r.pos - b.pos).norm() < robot_radius + ball_radius + CONTACT_MARGIN {
+                    let key = (color_key(r.team), r.id);
+                    if !self.touching.contains(&key) {
+                        events.push(WorldEvent::Touch {
+                            team: r.team,
+                            id: r.id,
+                        });
+                    }
+                    touching.insert(key);
+                }
+            }
+        }
+        self.touching = touching;
+        events
+    }
+}
+
+/// The grSim replacement packet that does a game controller action.
+fn replacement(action: &RefAction, world: &SimWorld) -> GrSimPacket {
+    let mut r = GrSimReplacement::default();
+    match action {
+        RefAction::PlaceBall(p) => {
+            r.ball = Some(GrSimBallReplacement {
+                x: Some(p.x as f64),
+                y: Some(p.y as f64),
+                vx: Some(0.0),
+                vy: Some(0.0),
+            });
+        }
+        RefAction::SwapSides => {
+            r.robots = world
+                .robots
+                .iter()
+                .map(|rb| GrSimRobotReplacement {
+                    x: -rb.pos.x as f64,
+                    y: -rb.pos.y as f64,
+                    dir: (rb.orientation + std::f32::consts::PI).to_degrees() as f64,
+                    id: rb.id,
+                    yellowteam: rb.team == TeamColor::Yellow,
+                    turnon: None,
+                })
+                .collect();
+        }
+    }
+    GrSimPacket {
+        commands: None,
+        replacement: Some(r),
+    }
+}
+
+/// What the referee saw, at the end.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RefereeReport {
+    pub score: BTreeMap<&'static str, u32>,
+    pub fouls: BTreeMap<&'static str, BTreeMap<&'static str, u32>>,
+    /// (time s, team) of every goal.
+    pub goals: Vec<(f64, &'static str)>,
+    pub commands_sent: u64,
+    pub referee_events: usize,
+    pub placements: u64,
+    pub vision_frames: u64,
+    pub bad_datagrams: u64,
+    pub wall_seconds: f64,
+    pub ended: bool,
+}
+
+fn name(c: TeamColor) -> &'static str {
+    match c {
+        TeamColor::Blue => "blue",
+        TeamColor::Yellow => "yellow",
+    }
+}
+
+/// Runs the game controller until the match ends (or the playing time plus stoppages runs out).
+pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeReport> {
+    anyhow::ensure!(
+        args.seconds.is_finite() && args.seconds > 0.0,
+        "--seconds must be positive, is {}",
+        args.seconds
+    );
+    let mut config = config.clone();
+    config.sim.referee.half_seconds = (args.seconds / 2.0) as f32;
+    let n = &config.network;
+    let vision_ep = Endpoint::new(n.vision_group, n.vision_port).on(n.interface);
+    let referee_ep = Endpoint::new(n.referee_group, n.referee_port).on(n.interface);
+    let vision = receiver_std(&vision_ep).with_context(|| format!("vision receiver {vision_ep}"))?;
+    vision.set_nonblocking(true)?;
+    let out = sender_std(&referee_ep, 1).with_context(|| format!("referee sender {referee_ep}"))?;
+    let sim_target = format!("{}:{}", n.simulator_host, n.grsim_command_port);
+    let sim_addr: std::net::SocketAddr = std::net::ToSocketAddrs::to_socket_addrs(&sim_target)
+        .with_context(|| format!("network.simulator_host {sim_target}"))?
+        .next()
+        .with_context(|| format!("network.simulator_host {sim_target} resolves to nothing"))?;
+    let bind_ip = if sim_addr.ip().is_loopback() {
+        std::net::Ipv4Addr::LOCALHOST
+    } else {
+        n.interface
+    };
+    let replace = std::net::UdpSocket::bind((bind_ip, 0)).context("replacement socket")?;
+
+    let mut tracker = Tracker::new(&config);
+    let frame = Frame::new(TeamColor::Blue, false);
+    let sim_world = SimWorld::new(&config, config.sim.seed);
+    let ball_radius = config.sim.ball_radius;
+    let robots = robots_per_team(config.sim.division) as usize;
+    let mut gc = GameController::new(
+        &config.sim.referee,
+        sim_world.field,
+        robots,
+        ball_radius,
+        sim_world.body.radius,
+    );
+    let mut mirror = Mirror {
+        world: sim_world,
+        touching: BTreeSet::new(),
+    };
+    let r = &config.sim.referee;
+    let limit = args.seconds + (r.half_time_seconds + 8.0 * (r.stop_seconds + r.prepare_seconds)) as f64 + 120.0;
+    let started = Instant::now();
+    let period = Duration::from_secs_f64(1.0 / 60.0);
+    let mut next_tick = Instant::now();
+    let mut last_sent: Option<(Instant, u32)> = None;
+    let (mut commands_sent, mut placements, mut frames) = (0u64, 0u64, 0u64);
+    let mut counters = Counters::default();
+    let mut buf = vec![0u8; 65536];
+    let mut saw_vision = false;
+    while !gc.is_over() && started.elapsed().as_secs_f64() < limit {
+        anyhow::ensure!(
+            saw_vision || started.elapsed() < NO_VISION_TIMEOUT,
+            "no vision on {vision_ep} for {} s: is the simulator running (grSim: \
+             ../shared/tools/grsim/grsim.sh start; ours: tikitaka sim --no-referee)?",
+            NO_VISION_TIMEOUT.as_secs()
+        );
+        // Everything vision sent since the last tick.
+        loop {
+            match vision.recv(&mut buf) {
+                Ok(len) => {
+                    if let Some(p) = counters.record(decode_vision(&buf[..len])) {
+                        let now = crate::live::unix_now();
+                        if let Some(g) = &p.geometry {
+                            tracker.push_geometry(g);
+                        }
+                        if let Some(d) = &p.detection {
+                            tracker.push_detection(d, now);
+                            frames += 1;
+                            saw_vision = true;
+                        }
+                    }
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
+                Err(e) => return Err(e).context("vision socket"),
+            }
+        }
+        let time = started.elapsed().as_secs_f64();
+        // The clock runs only with a picture: without vision the game waits (HALT is sent).
+        if saw_vision {
+            let tracked = tracker.world(crate::live::unix_now(), &frame);
+            let events = mirror.update(&tracked, time, ball_radius);
+            for action in gc.update(&mirror.world, &events) {
+                if args.no_replacement {
+                    continue;
+                }
+                let bytes = replacement(&action, &mirror.world).encode_to_vec();
+                if let Err(e) = replace.send_to(&bytes, sim_addr) {
+                    tracing::warn!("replacement to {sim_addr} failed: {e}");
+                } else {
+                    placements += 1;
+                }
+            }
+        }
+        let mut msg = gc.message();
+        if !saw_vision {
+            msg.command = crate::proto::referee::Command::Halt as i32;
+        }
+        let changed = last_sent.is_none_or(|(_, c)| c != msg.command_counter);
+        let due = last_sent.is_none_or(|(t, _)| t.elapsed() >= Duration::from_millis(100));
+        if changed || due {
+            msg.packet_timestamp = (crate::live::unix_now() * 1e6) as u64;
+            if let Err(e) = out.send_to(&msg.encode_to_vec(), referee_ep.target()) {
+                tracing::warn!("referee packet to {referee_ep} failed: {e}");
+            }
+            commands_sent += u64::from(changed);
+            last_sent = Some((Instant::now(), msg.command_counter));
+        }
+        next_tick += period;
+        let now = Instant::now();
+        if next_tick > now {
+            std::thread::sleep(next_tick - now);
+        } else {
+            next_tick = now;
+        }
+    }
+    // The final state, once more.
+    let mut last = gc.message();
+    last.packet_timestamp = (crate::live::unix_now() * 1e6) as u64;
+    let _ = out.send_to(&last.encode_to_vec(), referee_ep.target());
+    let mut fouls: BTreeMap<&'static str, BTreeMap<&'static str, u32>> = BTreeMap::new();
+    for c in [TeamColor::Blue, TeamColor::Yellow] {
+        fouls.insert(name(c), FoulKind::ALL.iter().map(|k| (k.name(), 0)).collect());
+    }
+    let mut goals = Vec::new();
+    for e in &gc.events {
+        match e.kind {
+            RefEventKind::Foul { team, kind, .. } => {
+                *fouls.entry(name(team)).or_default().entry(kind.name()).or_default() += 1;
+            }
+            RefEventKind::Goal { by } => goals.push((e.time, name(by))),
+            _ => {}
+        }
+    }
+    Ok(RefereeReport {
+        score: [TeamColor::Blue, TeamColor::Yellow]
+            .into_iter()
+            .map(|c| (name(c), gc.score(c)))
+            .collect(),
+        fouls,
+        goals,
+        commands_sent,
+        referee_events: gc.events.len(),
+        placements,
+        vision_frames: frames,
+        bad_datagrams: counters.bad,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        ended: gc.is_over(),
+    })
+}
+
+/// `tikitaka referee`: runs the match and prints the result.
+pub fn run(args: &RefereeArgs, config: &Config) -> anyhow::Result<()> {
+    let r = referee(args, config)?;
+    if args.json {
+        println!("{}", serde_json::to_string(&r)?);
+        return Ok(());
+    }
+    print(&r);
+    Ok(())
+}
+
+/// The text summary of a refereed match.
+pub fn print(r: &RefereeReport) {
+    let (b, y) = (r.score["blue"], r.score["yellow"]);
+    println!(
+        "blue {b} : {y} yellow  ({}; {:.0} s, {} commands, {} placements, {} vision frames, {} bad datagrams)",
+        if r.ended { "match over" } else { "stopped before the end" },
+        r.wall_seconds,
+        r.commands_sent,
+        r.placements,
+        r.vision_frames,
+        r.bad_datagrams
+    );
+    for (t, by) in &r.goals {
+        println!("  goal {t:>5.1} s by {by}");
+    }
+    for (team, kinds) in &r.fouls {
+        let list: Vec<String> = kinds.iter().filter(|(_, n)| **n > 0).map(|(k, n)| format!("{k} {n}")).collect();
+        println!("  fouls {team}: {}", if list.is_empty() { "none".into() } else { list.join(", ") });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Vec2;
+
+    #[test]
+    fn a_robot_at_the_ball_touches_it_once_until_it_lets_go() {
+        let config = Config::builtin().unwrap();
+        let mut m = Mirror {
+            world: SimWorld::new(&config, 1),
+            touching: BTreeSet::new(),
+        };
+        let mut w = crate::world::World::empty(m.world.field);
+        w.ball = Some(crate::world::Ball::at_rest(Vec2::new(1.0, 0.0)));
+        w.ours.push(crate::world::Robot::at_rest(3, Vec2::new(0.9, 0.0), 0.0));
+        w.theirs.push(crate::world::Robot::at_rest(3, Vec2::new(2.0, 0.0), 0.0));
+        let r = config.sim.ball_radius;
+        let e = m.update(&w, 0.0, r);
+        assert_eq!(e, vec![WorldEvent::Touch { team: TeamColor::Blue, id: 3 }]);
+        assert!(m.update(&w, 0.1, r).is_empty(), "still the same touch");
+        w.ours[0].pos = Vec2::new(0.5, 0.0);
+        assert!(m.update(&w, 0.2, r).is_empty());
+        w.ours[0].pos = Vec2::new(0.9, 0.0);
+        assert_eq!(m.update(&w, 0.3, r).len(), 1, "a new touch");
+        assert_eq!(m.world.robots.len(), 2);
+    }
+
+    #[test]
+    fn the_ball_placement_becomes_a_grsim_ball_replacement() {
+        let config = Config::builtin().unwrap();
+        let w = SimWorld::new(&config, 1);
+        let p = replacement(&RefAction::PlaceBall(Vec2::new(1.5, -2.0)), &w);
+        let b = p.replacement.unwrap().ball.unwrap();
+        assert_eq!((b.x, b.y, b.vx), (Some(1.5f32 as f64), Some(-2.0), Some(0.0)));
+    }
+}
