@@ -337,6 +337,7 @@ pub struct PassConfig {
     /// In `run`, sweep on a worker thread and use its newest result (the tick never waits);
     /// false: in the tick, used a tick later, as the embedded simulator always does.
     pub sweep_worker: bool,
+    pub progress_weight: f32,
 }
 
 impl Default for PassConfig {
@@ -354,6 +355,7 @@ impl Default for PassConfig {
             robust_directions: false,
             goalie_receives_in_defense_area: false,
             sweep_worker: true,
+            progress_weight: 0.3,
         }
     }
 }
@@ -1009,8 +1011,9 @@ impl Config {
             ("pass.margin", p.margin),
             ("pass.edge_margin", p.edge_margin),
             ("pass.edge_margin_per_m", p.edge_margin_per_m),
+            ("pass.progress_weight", p.progress_weight),
         ] {
-            check(v >= 0.0, key, format!("must be >= 0, is {v}"));
+            check(v >= 0.0 && v.is_finite(), key, format!("must be >= 0, is {v}"));
         }
         let t = &self.tracker;
         for (key, v) in [

@@ -144,6 +144,21 @@ impl SweepPassPlanner {
             Some(s) => s.score(&playable),
             None => team_scorer.score(&playable),
         };
+        // Forward passes first: the scores rescaled to 0..1 over this feasible set, plus
+        // `pass.progress_weight` per metre gained towards their goal (a team that only keeps the
+        // ball keeps it in its own half, where a pressing opponent wins it back).
+        let w = config.pass.progress_weight;
+        let scores: Vec<f32> = if w != 0.0 {
+            let (lo, hi) = scores.iter().fold((f32::MAX, f32::MIN), |(a, b), s| (a.min(*s), b.max(*s)));
+            let span = (hi - lo).max(1e-6);
+            playable
+                .iter()
+                .zip(&scores)
+                .map(|(c, s)| (s - lo) / span + w * (c.point[0] - origin.x))
+                .collect()
+        } else {
+            scores
+        };
         let mut ranked: Vec<(&Cacop, f32)> = playable.iter().zip(scores).collect();
         ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
         let best = if recheck {
