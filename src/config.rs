@@ -1013,7 +1013,11 @@ impl Config {
             ("pass.edge_margin_per_m", p.edge_margin_per_m),
             ("pass.progress_weight", p.progress_weight),
         ] {
-            check(v >= 0.0 && v.is_finite(), key, format!("must be >= 0, is {v}"));
+            check(
+                v >= 0.0 && v.is_finite(),
+                key,
+                format!("must be >= 0, is {v}"),
+            );
         }
         let t = &self.tracker;
         for (key, v) in [

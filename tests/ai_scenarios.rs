@@ -375,7 +375,10 @@ fn a_ball_at_rest_on_our_goal_line_beside_the_post_is_cleared_within_5_s() {
         s.robot(TeamColor::Blue, 9).pos
     );
     // And it does not end up in our own goal afterwards.
-    assert!(s.run_until(&ctx(Situation::Running), 2.0, in_our_goal).is_none());
+    assert!(
+        s.run_until(&ctx(Situation::Running), 2.0, in_our_goal)
+            .is_none()
+    );
 }
 
 #[test]
@@ -399,7 +402,8 @@ fn a_ball_at_rest_deep_in_our_defense_area_is_cleared_away_from_goal() {
             s.world.ball.pos
         );
         assert!(
-            s.run_until(&ctx(Situation::Running), 2.0, in_our_goal).is_none(),
+            s.run_until(&ctx(Situation::Running), 2.0, in_our_goal)
+                .is_none(),
             "ball from {ball:?} went into our goal"
         );
     }
@@ -426,9 +430,15 @@ fn a_loose_ball_near_our_goal_is_played_by_the_nearest_of_ours() {
             Vec2::zeros(),
         );
         let touched = s.run_until(&ctx(Situation::Running), 1.5, |s| {
-            s.events
-                .iter()
-                .any(|(_, e)| matches!(e, WorldEvent::Touch { team: TeamColor::Blue, .. }))
+            s.events.iter().any(|(_, e)| {
+                matches!(
+                    e,
+                    WorldEvent::Touch {
+                        team: TeamColor::Blue,
+                        ..
+                    }
+                )
+            })
         });
         assert!(
             touched.is_some(),

@@ -9,11 +9,7 @@ use tikitaka::io::decode::{Counters, decode_vision};
 use tikitaka::proto::SslWrapperPacket;
 
 fn data(name: &str) -> std::path::PathBuf {
-    Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/grsim/"
-    ))
-    .join(name)
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/grsim/")).join(name)
 }
 
 fn capture(name: &str) -> Vec<(u64, Vec<u8>)> {

@@ -22,10 +22,7 @@ fn all_decoders(bytes: &[u8]) {
 }
 
 fn real_datagram() -> Vec<u8> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/grsim/geometry.bin"
-    );
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/grsim/geometry.bin");
     CaptureReader::open(std::path::Path::new(path))
         .unwrap()
         .next()

@@ -124,10 +124,7 @@ fn default_sim_and_run_bind_loopback_only() {
         }
         eprintln!("{name}: {addrs:?}");
     }
-    for group in [
-        Ipv4Addr::new(224, 5, 23, 2),
-        Ipv4Addr::new(224, 5, 23, 1),
-    ] {
+    for group in [Ipv4Addr::new(224, 5, 23, 2), Ipv4Addr::new(224, 5, 23, 1)] {
         for dev in igmp_devices(group) {
             if dev != "lo" {
                 problems.push(format!("multicast group {group} joined on {dev}"));
@@ -138,6 +135,9 @@ fn default_sim_and_run_bind_loopback_only() {
         let _ = child.kill();
         let _ = child.wait();
     }
-    assert!(seen >= 8, "expected the sim's, run's and referee's sockets, found {seen}");
+    assert!(
+        seen >= 8,
+        "expected the sim's, run's and referee's sockets, found {seen}"
+    );
     assert!(problems.is_empty(), "open beyond loopback: {problems:#?}");
 }

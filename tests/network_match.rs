@@ -3,50 +3,29 @@
 //! game controller (`tikitaka referee`) over UDP on loopback ports of their own. And the
 //! referee without a simulator stops with a clear error instead of waiting for ever.
 
-use std::io::Write;
-use std::process::Command;
+mod common;
 
-fn ports_config(name: &str, base: u16) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("tikitaka-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("ports.toml");
-    let mut f = std::fs::File::create(&path).unwrap();
-    writeln!(
-        f,
-        "[network]\ninterface = \"127.0.0.1\"\nvision_port = {}\nreferee_port = {}\n\
-         grsim_command_port = {}\ngrsim_status_port_blue = {}\ngrsim_status_port_yellow = {}\n\
-         simulation_control_port = {}\nsimulation_blue_port = {}\nsimulation_yellow_port = {}\n\
-         [pass]\nbackend = \"cpu\"\n",
-        base,
-        base + 1,
-        base + 2,
-        base + 3,
-        base + 4,
-        base + 5,
-        base + 6,
-        base + 7
-    )
-    .unwrap();
-    path
-}
+use common::{json, ports_config};
+use std::process::Command;
 
 #[test]
 fn a_networked_match_is_refereed_to_the_end() {
     let config = ports_config("netmatch", 43220);
     let out = Command::new(env!("CARGO_BIN_EXE_tikitaka"))
-        .args(["--config", config.to_str().unwrap(), "match", "--simulator", "sim"])
+        .args([
+            "--config",
+            config.to_str().unwrap(),
+            "match",
+            "--simulator",
+            "sim",
+        ])
         .args(["--seconds", "16", "--yellow", "ai", "--json"])
         .env("RUST_LOG", "warn")
         .output()
         .expect("run tikitaka match --simulator sim");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "failed: {stdout} {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let r: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap_or("")).unwrap();
+    let r = json(&out);
     eprintln!("{r}");
+    assert!(out.status.success(), "{r}");
     let referee = &r["referee"];
     assert_eq!(referee["ended"], true, "the match did not end: {r}");
     // Kickoff preparations, starts, the half-time break, the second half, the end.
@@ -72,7 +51,13 @@ fn a_networked_match_is_refereed_to_the_end() {
 fn the_referee_without_vision_stops_with_a_clear_error() {
     let config = ports_config("novision", 43240);
     let out = Command::new(env!("CARGO_BIN_EXE_tikitaka"))
-        .args(["--config", config.to_str().unwrap(), "referee", "--seconds", "10"])
+        .args([
+            "--config",
+            config.to_str().unwrap(),
+            "referee",
+            "--seconds",
+            "10",
+        ])
         .env("RUST_LOG", "warn")
         .output()
         .expect("run tikitaka referee");

@@ -147,8 +147,17 @@ fn press_is_deterministic_and_plays_a_whole_match() {
         "same seed, same match"
     );
     assert_eq!(a.blue_ai, "press");
-    assert!(a.blue.shots >= 3, "press shot {} times in 120 s", a.blue.shots);
-    assert!(a.blue.fouls <= 3, "press fouled {} times: {:?}", a.blue.fouls, a.blue.fouls_by_kind);
+    assert!(
+        a.blue.shots >= 3,
+        "press shot {} times in 120 s",
+        a.blue.shots
+    );
+    assert!(
+        a.blue.fouls <= 3,
+        "press fouled {} times: {:?}",
+        a.blue.fouls,
+        a.blue.fouls_by_kind
+    );
     // Goals carry who touched the ball before them.
     for g in &a.goals {
         assert!(!g.touches.is_empty(), "a goal without touches: {g:?}");

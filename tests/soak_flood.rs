@@ -1,49 +1,22 @@
 //! The CI versions of `tikitaka soak` (2 minutes instead of an hour) and `tikitaka flood`
 //! (10⁵ datagrams instead of 10⁶): both run the real binary on loopback ports of their own.
 
-use std::io::Write;
+mod common;
+
+use common::{json, ports_config};
 use std::process::Command;
-
-fn ports_config(name: &str, base: u16) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("tikitaka-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("ports.toml");
-    let mut f = std::fs::File::create(&path).unwrap();
-    writeln!(
-        f,
-        "[network]\ninterface = \"127.0.0.1\"\nvision_port = {v}\nreferee_port = {r}\n\
-         grsim_command_port = {c}\ngrsim_status_port_blue = {sb}\ngrsim_status_port_yellow = {sy}\n\
-         simulation_control_port = {s0}\nsimulation_blue_port = {s1}\nsimulation_yellow_port = {s2}\n\
-         [pass]\nbackend = \"cpu\"\n",
-        v = base,
-        r = base + 1,
-        c = base + 2,
-        sb = base + 3,
-        sy = base + 4,
-        s0 = base + 5,
-        s1 = base + 6,
-        s2 = base + 7,
-    )
-    .unwrap();
-    path
-}
-
-fn json(out: &std::process::Output) -> serde_json::Value {
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let line = stdout.lines().last().unwrap_or_default();
-    serde_json::from_str(line).unwrap_or_else(|e| {
-        panic!(
-            "no JSON from the command ({e}); stdout {stdout}; stderr {}",
-            String::from_utf8_lossy(&out.stderr)
-        )
-    })
-}
 
 #[test]
 fn two_minute_soak_keeps_memory_and_commands() {
     let config = ports_config("soak", 43020);
     let out = Command::new(env!("CARGO_BIN_EXE_tikitaka"))
-        .args(["--config", config.to_str().unwrap(), "soak", "--seconds", "120"])
+        .args([
+            "--config",
+            config.to_str().unwrap(),
+            "soak",
+            "--seconds",
+            "120",
+        ])
         .args(["--command-seconds", "2", "--max-tick-ms", "0", "--json"])
         .env("RUST_LOG", "warn")
         .output()
@@ -54,7 +27,10 @@ fn two_minute_soak_keeps_memory_and_commands() {
     assert!(r["referee_commands"].as_u64().unwrap() >= 50, "{r}");
     for team in ["blue", "yellow"] {
         let t = &r[team];
-        assert!(t["ticks"].as_u64().unwrap() > 60 * 100, "{team} ticked too rarely: {r}");
+        assert!(
+            t["ticks"].as_u64().unwrap() > 60 * 100,
+            "{team} ticked too rarely: {r}"
+        );
         assert_eq!(t["robots_left_without_command"], 0, "{team}: {r}");
         // No tick as long as a frame (the sweep runs on its worker). The command's own limit
         // is 5 ms (`--max-tick-ms`); a CI machine shares its 2 cores with the flood test and
@@ -62,7 +38,10 @@ fn two_minute_soak_keeps_memory_and_commands() {
         let worst = t["worst_tick_ms"].as_f64().unwrap();
         assert!(worst < 1000.0 / 60.0, "{team}: a tick took {worst} ms: {r}");
     }
-    assert!(r["rss_growth_mb"].as_f64().unwrap() <= 5.0, "memory grew: {r}");
+    assert!(
+        r["rss_growth_mb"].as_f64().unwrap() <= 5.0,
+        "memory grew: {r}"
+    );
     assert!(out.status.success(), "{r}");
 }
 

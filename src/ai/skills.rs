@@ -456,8 +456,7 @@ fn keeper_can_get_behind(ctx: &SkillContext, ball: Vec2, dir: Vec2) -> bool {
     let inside = behind.x >= -f.half_length - run_off && behind.y.abs() <= f.half_width + run_off;
     // The posts and side walls: a robot centre needs its radius and a little more from them.
     let clear = ctx.config.robot.radius + 0.05;
-    let by_goal =
-        behind.x < -f.half_length + clear && behind.y.abs() < f.goal_width / 2.0 + clear;
+    let by_goal = behind.x < -f.half_length + clear && behind.y.abs() < f.goal_width / 2.0 + clear;
     inside && !by_goal
 }
 
@@ -591,4 +590,3 @@ mod tests {
         assert!(one_touch_shot(&ctx, &world, &robot, &from_behind, &[], &ctx.limits).is_none());
     }
 }
-

@@ -149,7 +149,9 @@ impl SweepPassPlanner {
         // ball keeps it in its own half, where a pressing opponent wins it back).
         let w = config.pass.progress_weight;
         let scores: Vec<f32> = if w != 0.0 {
-            let (lo, hi) = scores.iter().fold((f32::MAX, f32::MIN), |(a, b), s| (a.min(*s), b.max(*s)));
+            let (lo, hi) = scores
+                .iter()
+                .fold((f32::MAX, f32::MIN), |(a, b), s| (a.min(*s), b.max(*s)));
             let span = (hi - lo).max(1e-6);
             playable
                 .iter()
@@ -164,7 +166,8 @@ impl SweepPassPlanner {
         let best = if recheck {
             let frame = Frame::new(&self.config, world, leader, self.goalie)?;
             ranked.iter().take(RECHECKED).find_map(|(c, _)| {
-                let outcome = *reference::outcomes(&frame, std::slice::from_ref(&c.action)).first()?;
+                let outcome =
+                    *reference::outcomes(&frame, std::slice::from_ref(&c.action)).first()?;
                 frame
                     .judge(c.action_index, &c.action, &outcome)
                     .filter(|now| now.receiver == c.receiver)

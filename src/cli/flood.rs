@@ -152,35 +152,37 @@ pub fn flood(args: &FloodArgs, config: &Config) -> anyhow::Result<FloodReport> {
         let counters = counters.clone();
         let done = done.clone();
         let args = args.clone();
-        std::thread::spawn(move || -> anyhow::Result<(u64, u64, u64, SslWrapperPacket)> {
-            let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
-            let (mut valid, mut bad) = (0u64, 0u64);
-            let t0 = crate::live::unix_now();
-            let mut last = valid_frame(0, t0, t0);
-            for i in 0..args.packets {
-                while i - counters.lock().map(|c| c.total()).unwrap_or(i) > WINDOW {
-                    std::thread::yield_now();
+        std::thread::spawn(
+            move || -> anyhow::Result<(u64, u64, u64, SslWrapperPacket)> {
+                let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+                let (mut valid, mut bad) = (0u64, 0u64);
+                let t0 = crate::live::unix_now();
+                let mut last = valid_frame(0, t0, t0);
+                for i in 0..args.packets {
+                    while i - counters.lock().map(|c| c.total()).unwrap_or(i) > WINDOW {
+                        std::thread::yield_now();
+                    }
+                    let k = valid;
+                    let frame = valid_frame(k, t0, crate::live::unix_now());
+                    let good = frame.encode_to_vec();
+                    if i % args.valid_every == 0 {
+                        socket.send(&good)?;
+                        valid += 1;
+                        last = frame;
+                    } else {
+                        let bytes = loop {
+                            if let Some(b) = corrupt(&mut rng, &good) {
+                                break b;
+                            }
+                        };
+                        socket.send(&bytes)?;
+                        bad += 1;
+                    }
                 }
-                let k = valid;
-                let frame = valid_frame(k, t0, crate::live::unix_now());
-                let good = frame.encode_to_vec();
-                if i % args.valid_every == 0 {
-                    socket.send(&good)?;
-                    valid += 1;
-                    last = frame;
-                } else {
-                    let bytes = loop {
-                        if let Some(b) = corrupt(&mut rng, &good) {
-                            break b;
-                        }
-                    };
-                    socket.send(&bytes)?;
-                    bad += 1;
-                }
-            }
-            done.store(true, Ordering::SeqCst);
-            Ok((valid + bad, valid, bad, last))
-        })
+                done.store(true, Ordering::SeqCst);
+                Ok((valid + bad, valid, bad, last))
+            },
+        )
     };
 
     let started = Instant::now();
@@ -206,8 +208,7 @@ pub fn flood(args: &FloodArgs, config: &Config) -> anyhow::Result<FloodReport> {
                 Err(_) => {
                     // Quiet: once the sender is done and nothing came for 0.5 s, stop.
                     let since = *idle_since.get_or_insert_with(Instant::now);
-                    if done.load(Ordering::SeqCst) && since.elapsed() > Duration::from_millis(500)
-                    {
+                    if done.load(Ordering::SeqCst) && since.elapsed() > Duration::from_millis(500) {
                         break;
                     }
                 }
@@ -237,7 +238,9 @@ pub fn flood(args: &FloodArgs, config: &Config) -> anyhow::Result<FloodReport> {
         .and_then(|d| d.balls.first())
         .map(|b| (b.x as f64 / 1000.0, b.y as f64 / 1000.0));
     let ball_error = match (world.ball, expected_ball) {
-        (Some(b), Some((x, y))) => ((b.pos.x as f64 - x).powi(2) + (b.pos.y as f64 - y).powi(2)).sqrt(),
+        (Some(b), Some((x, y))) => {
+            ((b.pos.x as f64 - x).powi(2) + (b.pos.y as f64 - y).powi(2)).sqrt()
+        }
         _ => f64::INFINITY,
     };
     let robots_tracked = world.ours.len() + world.theirs.len();
@@ -277,7 +280,13 @@ pub fn run(args: &FloodArgs, config: &Config) -> anyhow::Result<()> {
         );
         println!(
             "  counted bad {} (sent {}), good {} (sent {}), lost {}; frames tracked {}, ticks {}",
-            r.received_bad, r.sent_bad, r.received_good, r.sent_valid, r.lost, r.frames_tracked, r.ticks
+            r.received_bad,
+            r.sent_bad,
+            r.received_good,
+            r.sent_valid,
+            r.lost,
+            r.frames_tracked,
+            r.ticks
         );
         println!(
             "  ball {:.3} m from the last valid frame, {} robots tracked (6 sent): {}",

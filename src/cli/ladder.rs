@@ -109,23 +109,29 @@ pub fn run(a: &LadderArgs, config: &Config) -> anyhow::Result<()> {
     let mut config = config.clone();
     config.sim.referee.half_seconds = (a.seconds / 2.0) as f32;
     let r = &config.sim.referee;
-    let limit = a.seconds + (r.half_time_seconds + 4.0 * (r.stop_seconds + r.prepare_seconds)) as f64 + 60.0;
+    let limit = a.seconds
+        + (r.half_time_seconds + 4.0 * (r.stop_seconds + r.prepare_seconds)) as f64
+        + 60.0;
     let jobs: Vec<(usize, u64)> = (0..a.opponents.len())
         .flat_map(|o| (0..a.matches).map(move |i| (o, i)))
         .collect();
     let bar = indicatif::ProgressBar::new(jobs.len() as u64);
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} matches {elapsed} (eta {eta})")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} matches {elapsed} (eta {eta})",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let reports: Vec<(usize, MatchReport)> = jobs
         .par_iter()
         .map(|&(o, i)| -> anyhow::Result<(usize, MatchReport)> {
             let seed = a.seed + i;
-            let blue = team::create(&a.team, TeamColor::Blue, &config).map_err(anyhow::Error::msg)?;
-            let yellow =
-                team::create(&a.opponents[o], TeamColor::Yellow, &config).map_err(anyhow::Error::msg)?;
-            let mut runner: MatchRunner<std::io::Sink> = MatchRunner::new(&config, seed, blue, yellow);
+            let blue =
+                team::create(&a.team, TeamColor::Blue, &config).map_err(anyhow::Error::msg)?;
+            let yellow = team::create(&a.opponents[o], TeamColor::Yellow, &config)
+                .map_err(anyhow::Error::msg)?;
+            let mut runner: MatchRunner<std::io::Sink> =
+                MatchRunner::new(&config, seed, blue, yellow);
             let report = runner
                 .run(limit, false)
                 .with_context(|| format!("match {seed} against {}", a.opponents[o]))?;
@@ -166,24 +172,46 @@ pub fn run(a: &LadderArgs, config: &Config) -> anyhow::Result<()> {
             .collect();
         println!(
             "{} vs {}: {} matches of {} s: won {}, drew {}, lost {}; goals {} : {} ({:.2} : {:.2} a match)",
-            a.team, g.opponent, g.matches, a.seconds, g.won, g.drawn, g.lost, g.goals_for, g.goals_against,
-            pm(g.goals_for), pm(g.goals_against)
+            a.team,
+            g.opponent,
+            g.matches,
+            a.seconds,
+            g.won,
+            g.drawn,
+            g.lost,
+            g.goals_for,
+            g.goals_against,
+            pm(g.goals_for),
+            pm(g.goals_against)
         );
         println!(
             "  a match: shots {:.1} : {:.1}, passes completed {:.1} of {:.1} : {:.1} of {:.1}, balls sent out {:.1} : {:.1}",
-            pm(g.shots[0]), pm(g.shots[1]), pm(g.passes_completed[0]), pm(g.passes_attempted[0]),
-            pm(g.passes_completed[1]), pm(g.passes_attempted[1]), pm(g.balls_out[0]), pm(g.balls_out[1])
+            pm(g.shots[0]),
+            pm(g.shots[1]),
+            pm(g.passes_completed[0]),
+            pm(g.passes_attempted[0]),
+            pm(g.passes_completed[1]),
+            pm(g.passes_attempted[1]),
+            pm(g.balls_out[0]),
+            pm(g.balls_out[1])
         );
         println!(
             "  balls we lost a match: {:.1} in our third, {:.1} in the middle, {:.1} in theirs; ball in our half {:.0} %, possession {:.0} %",
-            pm(g.balls_lost[0]), pm(g.balls_lost[1]), pm(g.balls_lost[2]),
-            100.0 * g.ball_in_our_half, 100.0 * g.possession
+            pm(g.balls_lost[0]),
+            pm(g.balls_lost[1]),
+            pm(g.balls_lost[2]),
+            100.0 * g.ball_in_our_half,
+            100.0 * g.possession
         );
         println!(
             "  fouls {} : {}{}",
             g.fouls[0],
             g.fouls[1],
-            if kinds.is_empty() { String::new() } else { format!(" (ours: {})", kinds.join(", ")) }
+            if kinds.is_empty() {
+                String::new()
+            } else {
+                format!(" (ours: {})", kinds.join(", "))
+            }
         );
     }
     Ok(())
@@ -195,10 +223,26 @@ fn draw(a: &LadderArgs, rungs: &[Rung], png: &std::path::Path) -> anyhow::Result
         let pm = |v: u64| (g.per_match(v) * 100.0).round() / 100.0;
         let o = &g.opponent;
         rows.push((format!("{o}: won / lost"), g.won as f64, g.lost as f64));
-        rows.push((format!("{o}: goals a match"), pm(g.goals_for), pm(g.goals_against)));
-        rows.push((format!("{o}: shots a match"), pm(g.shots[0]), pm(g.shots[1])));
-        rows.push((format!("{o}: passes completed"), pm(g.passes_completed[0]), pm(g.passes_completed[1])));
-        rows.push((format!("{o}: balls sent out"), pm(g.balls_out[0]), pm(g.balls_out[1])));
+        rows.push((
+            format!("{o}: goals a match"),
+            pm(g.goals_for),
+            pm(g.goals_against),
+        ));
+        rows.push((
+            format!("{o}: shots a match"),
+            pm(g.shots[0]),
+            pm(g.shots[1]),
+        ));
+        rows.push((
+            format!("{o}: passes completed"),
+            pm(g.passes_completed[0]),
+            pm(g.passes_completed[1]),
+        ));
+        rows.push((
+            format!("{o}: balls sent out"),
+            pm(g.balls_out[0]),
+            pm(g.balls_out[1]),
+        ));
         rows.push((format!("{o}: fouls"), g.fouls[0] as f64, g.fouls[1] as f64));
     }
     let title = format!("{} (blue) against the ladder", a.team);

@@ -132,7 +132,9 @@ pub fn run(args: &MatchArgs, config: &Config) -> anyhow::Result<()> {
         println!("summary picture: {}", path.display());
     }
     if args.record.is_none() && args.png.is_none() {
-        println!("(--record FILE.log.gz keeps the match as an SSL log, --png FILE.png draws this summary)");
+        println!(
+            "(--record FILE.log.gz keeps the match as an SSL log, --png FILE.png draws this summary)"
+        );
     }
     Ok(())
 }
@@ -183,8 +185,14 @@ fn color_name(c: crate::config::TeamColor) -> &'static str {
 pub fn result_line(r: &MatchReport) -> String {
     use std::cmp::Ordering::*;
     match r.blue.goals.cmp(&r.yellow.goals) {
-        Greater => format!("blue ({}) won {} : {}", r.blue_ai, r.blue.goals, r.yellow.goals),
-        Less => format!("yellow ({}) won {} : {}", r.yellow_ai, r.yellow.goals, r.blue.goals),
+        Greater => format!(
+            "blue ({}) won {} : {}",
+            r.blue_ai, r.blue.goals, r.yellow.goals
+        ),
+        Less => format!(
+            "yellow ({}) won {} : {}",
+            r.yellow_ai, r.yellow.goals, r.blue.goals
+        ),
         Equal => format!("draw {} : {}", r.blue.goals, r.yellow.goals),
     }
 }
@@ -240,7 +248,11 @@ fn text(r: &MatchReport) -> String {
             "  goal {:>5.1} s by {}; last touches: {}\n",
             g.time,
             color_name(g.by),
-            if touches.is_empty() { "none".into() } else { touches.join(", ") }
+            if touches.is_empty() {
+                "none".into()
+            } else {
+                touches.join(", ")
+            }
         );
     }
     s += "        (shots: kicks aimed between the opponent's posts, on target or not; possession: share of \

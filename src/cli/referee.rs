@@ -65,7 +65,12 @@ fn color_key(c: TeamColor) -> u8 {
 
 impl Mirror {
     /// Copies the tracked world in and returns the new touches.
-    fn update(&mut self, tracked: &crate::world::World, time: f64, ball_radius: f32) -> Vec<WorldEvent> {
+    fn update(
+        &mut self,
+        tracked: &crate::world::World,
+        time: f64,
+        ball_radius: f32,
+    ) -> Vec<WorldEvent> {
         let w = &mut self.world;
         w.time = time;
         let robot_radius = w.body.radius;
@@ -179,7 +184,8 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
     let n = &config.network;
     let vision_ep = Endpoint::new(n.vision_group, n.vision_port).on(n.interface);
     let referee_ep = Endpoint::new(n.referee_group, n.referee_port).on(n.interface);
-    let vision = receiver_std(&vision_ep).with_context(|| format!("vision receiver {vision_ep}"))?;
+    let vision =
+        receiver_std(&vision_ep).with_context(|| format!("vision receiver {vision_ep}"))?;
     vision.set_nonblocking(true)?;
     let out = sender_std(&referee_ep, 1).with_context(|| format!("referee sender {referee_ep}"))?;
     let sim_target = format!("{}:{}", n.simulator_host, n.grsim_command_port);
@@ -211,7 +217,9 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
         touching: BTreeSet::new(),
     };
     let r = &config.sim.referee;
-    let limit = args.seconds + (r.half_time_seconds + 8.0 * (r.stop_seconds + r.prepare_seconds)) as f64 + 120.0;
+    let limit = args.seconds
+        + (r.half_time_seconds + 8.0 * (r.stop_seconds + r.prepare_seconds)) as f64
+        + 120.0;
     let started = Instant::now();
     let period = Duration::from_secs_f64(1.0 / 60.0);
     let mut next_tick = Instant::now();
@@ -292,13 +300,20 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
     let _ = out.send_to(&last.encode_to_vec(), referee_ep.target());
     let mut fouls: BTreeMap<&'static str, BTreeMap<&'static str, u32>> = BTreeMap::new();
     for c in [TeamColor::Blue, TeamColor::Yellow] {
-        fouls.insert(name(c), FoulKind::ALL.iter().map(|k| (k.name(), 0)).collect());
+        fouls.insert(
+            name(c),
+            FoulKind::ALL.iter().map(|k| (k.name(), 0)).collect(),
+        );
     }
     let mut goals = Vec::new();
     for e in &gc.events {
         match e.kind {
             RefEventKind::Foul { team, kind, .. } => {
-                *fouls.entry(name(team)).or_default().entry(kind.name()).or_default() += 1;
+                *fouls
+                    .entry(name(team))
+                    .or_default()
+                    .entry(kind.name())
+                    .or_default() += 1;
             }
             RefEventKind::Goal { by } => goals.push((e.time, name(by))),
             _ => {}
@@ -337,7 +352,11 @@ pub fn print(r: &RefereeReport) {
     let (b, y) = (r.score["blue"], r.score["yellow"]);
     println!(
         "blue {b} : {y} yellow  ({}; {:.0} s, {} commands, {} placements, {} vision frames, {} bad datagrams)",
-        if r.ended { "match over" } else { "stopped before the end" },
+        if r.ended {
+            "match over"
+        } else {
+            "stopped before the end"
+        },
         r.wall_seconds,
         r.commands_sent,
         r.placements,
@@ -348,8 +367,19 @@ pub fn print(r: &RefereeReport) {
         println!("  goal {t:>5.1} s by {by}");
     }
     for (team, kinds) in &r.fouls {
-        let list: Vec<String> = kinds.iter().filter(|(_, n)| **n > 0).map(|(k, n)| format!("{k} {n}")).collect();
-        println!("  fouls {team}: {}", if list.is_empty() { "none".into() } else { list.join(", ") });
+        let list: Vec<String> = kinds
+            .iter()
+            .filter(|(_, n)| **n > 0)
+            .map(|(k, n)| format!("{k} {n}"))
+            .collect();
+        println!(
+            "  fouls {team}: {}",
+            if list.is_empty() {
+                "none".into()
+            } else {
+                list.join(", ")
+            }
+        );
     }
 }
 
@@ -367,11 +397,19 @@ mod tests {
         };
         let mut w = crate::world::World::empty(m.world.field);
         w.ball = Some(crate::world::Ball::at_rest(Vec2::new(1.0, 0.0)));
-        w.ours.push(crate::world::Robot::at_rest(3, Vec2::new(0.9, 0.0), 0.0));
-        w.theirs.push(crate::world::Robot::at_rest(3, Vec2::new(2.0, 0.0), 0.0));
+        w.ours
+            .push(crate::world::Robot::at_rest(3, Vec2::new(0.9, 0.0), 0.0));
+        w.theirs
+            .push(crate::world::Robot::at_rest(3, Vec2::new(2.0, 0.0), 0.0));
         let r = config.sim.ball_radius;
         let e = m.update(&w, 0.0, r);
-        assert_eq!(e, vec![WorldEvent::Touch { team: TeamColor::Blue, id: 3 }]);
+        assert_eq!(
+            e,
+            vec![WorldEvent::Touch {
+                team: TeamColor::Blue,
+                id: 3
+            }]
+        );
         assert!(m.update(&w, 0.1, r).is_empty(), "still the same touch");
         w.ours[0].pos = Vec2::new(0.5, 0.0);
         assert!(m.update(&w, 0.2, r).is_empty());
@@ -386,6 +424,9 @@ mod tests {
         let w = SimWorld::new(&config, 1);
         let p = replacement(&RefAction::PlaceBall(Vec2::new(1.5, -2.0)), &w);
         let b = p.replacement.unwrap().ball.unwrap();
-        assert_eq!((b.x, b.y, b.vx), (Some(1.5f32 as f64), Some(-2.0), Some(0.0)));
+        assert_eq!(
+            (b.x, b.y, b.vx),
+            (Some(1.5f32 as f64), Some(-2.0), Some(0.0))
+        );
     }
 }

@@ -260,7 +260,12 @@ pub fn run(args: &SoakArgs, config: &Config) -> anyhow::Result<()> {
         for (name, t) in [("blue", &r.blue), ("yellow", &r.yellow)] {
             println!(
                 "  {name:>6}: {} ticks, tick p50 {:.2} ms p99 {:.2} ms worst {:.2} ms, {} late command frames, {} ticks with a robot left without a command",
-                t.ticks, t.p50_tick_ms, t.p99_tick_ms, t.worst_tick_ms, t.late_frames, t.robots_left_without_command
+                t.ticks,
+                t.p50_tick_ms,
+                t.p99_tick_ms,
+                t.worst_tick_ms,
+                t.late_frames,
+                t.robots_left_without_command
             );
         }
         println!("  {}", if r.ok { "ok" } else { "FAILED" });

@@ -154,7 +154,9 @@ pub fn sweep(
     println!(
         "best feasible passes (CACOPs), ranked by the sweep's built-in linear score (the team ranks them with its own scorer):"
     );
-    println!("   kick #  mode  direction          speed     receiver      gets it after        at (x, y) m     score");
+    println!(
+        "   kick #  mode  direction          speed     receiver      gets it after        at (x, y) m     score"
+    );
     for c in best {
         println!(
             "  {:>6}  {:<5} {:>3} ({:>6.1} deg)  {:.2} m/s -> our robot {:>2}  {:.3} s (step {:>3})  ({:>5.2}, {:>5.2})  {:.3}",

@@ -348,8 +348,16 @@ mod tests {
         for us in 1..=1000u32 {
             h.record(us);
         }
-        assert!((h.quantile(0.5) - 0.50).abs() < 0.011, "{}", h.quantile(0.5));
-        assert!((h.quantile(0.99) - 0.99).abs() < 0.011, "{}", h.quantile(0.99));
+        assert!(
+            (h.quantile(0.5) - 0.50).abs() < 0.011,
+            "{}",
+            h.quantile(0.5)
+        );
+        assert!(
+            (h.quantile(0.99) - 0.99).abs() < 0.011,
+            "{}",
+            h.quantile(0.99)
+        );
         h.record(1_000_000);
         assert_eq!(h.quantile(1.0), 50.0, "beyond the last bin counts in it");
     }

@@ -17,8 +17,8 @@ pub mod features;
 pub mod frame;
 pub mod gpu;
 pub mod grid;
-pub mod reference;
 pub mod pipeline;
+pub mod reference;
 pub mod scene;
 
 pub use features::{Features, N_FEATURES};
@@ -150,7 +150,11 @@ impl Sweeper {
                     (Backend::Cpu, None, Some(why))
                 }
                 Ok(g) => (Backend::Gpu, Some(g), None),
-                Err(e) => (Backend::Cpu, None, Some(format!("the GPU is unavailable ({e:#})"))),
+                Err(e) => (
+                    Backend::Cpu,
+                    None,
+                    Some(format!("the GPU is unavailable ({e:#})")),
+                ),
             },
         };
         if choice == SweepBackend::Auto
@@ -162,7 +166,10 @@ impl Sweeper {
         let asked = format!("{choice:?}").to_lowercase();
         match (&backend, &why, &gpu) {
             (Backend::Gpu, _, Some(g)) => {
-                tracing::info!("sweep backend: GPU on {} (pass.backend = {asked})", g.adapter())
+                tracing::info!(
+                    "sweep backend: GPU on {} (pass.backend = {asked})",
+                    g.adapter()
+                )
             }
             (_, Some(why), _) => tracing::info!(
                 "sweep backend: CPU fast path, because {why} (pass.backend = {asked})"

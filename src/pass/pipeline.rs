@@ -205,7 +205,12 @@ impl SweepPipeline {
     }
 
     /// Submits and, inline, collects at once; otherwise `None` (come back next tick).
-    pub fn submit_inline(&mut self, world: &World, leader: u32, goalie: Option<u32>) -> Option<Finished> {
+    pub fn submit_inline(
+        &mut self,
+        world: &World,
+        leader: u32,
+        goalie: Option<u32>,
+    ) -> Option<Finished> {
         let sent = self.submit(world, leader, goalie);
         if sent && self.delivery == Delivery::Inline {
             self.collect()
@@ -245,7 +250,10 @@ mod tests {
         let w = world();
         let mut p = SweepPipeline::new(sweeper(), Delivery::NextTick);
         assert!(p.collect().is_none());
-        assert!(p.submit_inline(&w, 1, None).is_none(), "not in the same tick");
+        assert!(
+            p.submit_inline(&w, 1, None).is_none(),
+            "not in the same tick"
+        );
         assert!(!p.submit(&w, 1, None), "one sweep at a time");
         let f = p.collect().expect("ready on the next call");
         assert_eq!((f.time, f.leader), (3.0, 1));
@@ -272,7 +280,10 @@ mod tests {
         };
         assert!(!p.busy());
         let mut direct = sweeper();
-        assert_eq!(f.result.unwrap().digest(), direct.sweep(&w, 1).unwrap().digest());
+        assert_eq!(
+            f.result.unwrap().digest(),
+            direct.sweep(&w, 1).unwrap().digest()
+        );
         // A leader that is not on the field comes back as an error, not a hang.
         assert!(p.submit(&w, 9, None));
         let f = loop {

@@ -276,7 +276,8 @@ fn keep_away(spot: Vec2, ball: Vec2) -> Vec2 {
     }
 }
 
-fn out_of_defense_areas(f: &Field, p: Vec2) -> Vec2 {
+/// `p` moved out of both defense areas (and a margin) along x.
+pub(crate) fn out_of_defense_areas(f: &Field, p: Vec2) -> Vec2 {
     let margin = 0.25;
     let edge = f.half_length - f.defense_depth - margin;
     let mut p = p;

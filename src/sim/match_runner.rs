@@ -141,8 +141,10 @@ impl Stats {
                     {
                         // `prev` lost the ball here; thirds from its own goal.
                         let f = world.field;
-                        let x = world.ball.pos.x * if gc.on_positive_half(prev) { -1.0 } else { 1.0 };
-                        let third = (((x + f.half_length) / (2.0 * f.half_length) * 3.0) as usize).min(2);
+                        let x =
+                            world.ball.pos.x * if gc.on_positive_half(prev) { -1.0 } else { 1.0 };
+                        let third =
+                            (((x + f.half_length) / (2.0 * f.half_length) * 3.0) as usize).min(2);
                         self.teams[team_index(prev)].balls_lost[third] += 1;
                     }
                     if self.last_touch != Some((team, id)) {

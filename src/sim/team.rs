@@ -30,9 +30,13 @@ pub trait TeamAi {
 pub fn create(name: &str, color: TeamColor, config: &Config) -> Result<Box<dyn TeamAi>, String> {
     match name {
         "baseline" => Ok(Box::new(BaselineAi::new(color, config))),
-        "press" => Ok(Box::new(super::opponents::press::PressAi::new(color, config))),
+        "press" => Ok(Box::new(super::opponents::press::PressAi::new(
+            color, config,
+        ))),
         "ai" => Ok(ai_team(color, config)),
-        other => Err(format!("unknown team AI `{other}` (known: ai, baseline, press)")),
+        other => Err(format!(
+            "unknown team AI `{other}` (known: ai, baseline, press)"
+        )),
     }
 }
 

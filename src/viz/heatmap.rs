@@ -179,15 +179,27 @@ pub fn draw_intercept_png(
     let (y0, x0, bar_w) = (h - LEGEND + 8, MARGIN + 40, (w - 2 * MARGIN - 300).max(100));
     for i in 0..bar_w {
         let c = ramp(i as f32 / bar_w as f32);
-        root.draw(&Rectangle::new([(x0 + i, y0), (x0 + i + 1, y0 + 14)], c.filled()))
-            .map_err(area_err)?;
+        root.draw(&Rectangle::new(
+            [(x0 + i, y0), (x0 + i + 1, y0 + 14)],
+            c.filled(),
+        ))
+        .map_err(area_err)?;
     }
     text::draw(&root, "0 s", (MARGIN, y0 + 3), 1, &WHITE).map_err(area_err)?;
-    text::draw(&root, &format!("{t_max:.1} s"), (x0 + bar_w + 6, y0 + 3), 1, &WHITE)
-        .map_err(area_err)?;
+    text::draw(
+        &root,
+        &format!("{t_max:.1} s"),
+        (x0 + bar_w + 6, y0 + 3),
+        1,
+        &WHITE,
+    )
+    .map_err(area_err)?;
     let none_x = x0 + bar_w + 80;
-    root.draw(&Rectangle::new([(none_x, y0), (none_x + 14, y0 + 14)], NONE_COLOUR.filled()))
-        .map_err(area_err)?;
+    root.draw(&Rectangle::new(
+        [(none_x, y0), (none_x + 14, y0 + 14)],
+        NONE_COLOUR.filled(),
+    ))
+    .map_err(area_err)?;
     text::draw(&root, "no interception", (none_x + 20, y0 + 3), 1, &WHITE).map_err(area_err)?;
     text::draw(
         &root,

@@ -42,14 +42,21 @@ pub fn draw_match(report: &MatchReport, out: &Path) -> anyhow::Result<()> {
         crate::cli::match_::result_line(report),
         report.sim_seconds
     );
-    let rows: Vec<(String, f64, f64)> =
-        rows(report).into_iter().map(|(l, b, y)| (l.to_string(), b, y)).collect();
+    let rows: Vec<(String, f64, f64)> = rows(report)
+        .into_iter()
+        .map(|(l, b, y)| (l.to_string(), b, y))
+        .collect();
     draw_pairs(&title, &sub, &rows, out)
 }
 
 /// Pairs of bars (blue above, yellow below), one row per figure, each row scaled to the larger
 /// of its two values, with the values written beside them; `match --png` and `eval ladder --png`.
-pub fn draw_pairs(title: &str, sub: &str, rows: &[(String, f64, f64)], out: &Path) -> anyhow::Result<()> {
+pub fn draw_pairs(
+    title: &str,
+    sub: &str,
+    rows: &[(String, f64, f64)],
+    out: &Path,
+) -> anyhow::Result<()> {
     let (w, row_h, top) = (760i32, 44i32, 70i32);
     let h = top + rows.len() as i32 * row_h + 20;
     let root = BitMapBackend::new(out, (w as u32, h as u32)).into_drawing_area();
@@ -70,7 +77,11 @@ pub fn draw_pairs(title: &str, sub: &str, rows: &[(String, f64, f64)], out: &Pat
                 colour.filled(),
             ))
             .map_err(|e| err(&e))?;
-            let shown = if v.fract() == 0.0 { format!("{v}") } else { format!("{v:.2}") };
+            let shown = if v.fract() == 0.0 {
+                format!("{v}")
+            } else {
+                format!("{v:.2}")
+            };
             text::draw(&root, &shown, (bar_x0 + len + 8, yb + 3), 1, &WHITE)
                 .map_err(|e| err(&e))?;
         }

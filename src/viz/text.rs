@@ -79,9 +79,15 @@ mod tests {
         }
         let lit = |x: u32, y: u32| buf[((y * w + x) * 3) as usize] == 255;
         let inside = (0..8).flat_map(|y| (0..16).map(move |x| (x, y)));
-        assert!(inside.clone().any(|(x, y)| lit(x, y)), "no glyph pixel drawn");
+        assert!(
+            inside.clone().any(|(x, y)| lit(x, y)),
+            "no glyph pixel drawn"
+        );
         let outside = (0..h).flat_map(|y| (16..w).map(move |x| (x, y)));
-        assert!(!outside.clone().any(|(x, y)| lit(x, y)), "pixels outside the text box");
+        assert!(
+            !outside.clone().any(|(x, y)| lit(x, y)),
+            "pixels outside the text box"
+        );
         assert_eq!(width("Hi", 2), 32);
     }
 }

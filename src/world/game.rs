@@ -124,7 +124,10 @@ impl Game {
         let mut g = self.clone();
         if matches!(
             g.state,
-            GameState::Running | GameState::Kickoff(_) | GameState::FreeKick(_) | GameState::Penalty(_)
+            GameState::Running
+                | GameState::Kickoff(_)
+                | GameState::FreeKick(_)
+                | GameState::Penalty(_)
         ) {
             g.state = GameState::Stop;
             g.next_state = None;
@@ -577,9 +580,15 @@ mod tests {
         s.counter = 3;
         s.command = Command::ForceStart;
         assert_eq!(s.tick(&mut g, 0.1), GameState::Stop);
-        let warning = g.counter_warning().expect("a warning while the counter is lower");
+        let warning = g
+            .counter_warning()
+            .expect("a warning while the counter is lower");
         assert!(warning.contains("41") && warning.contains('3'), "{warning}");
-        assert_eq!(s.tick(&mut g, 0.5), GameState::Stop, "0.6 s: not yet believed");
+        assert_eq!(
+            s.tick(&mut g, 0.5),
+            GameState::Stop,
+            "0.6 s: not yet believed"
+        );
         // The game controller really restarted: after 1 s of the lower counter it is followed.
         assert_eq!(s.tick(&mut g, 0.6), GameState::Running);
         assert_eq!(g.counter_warning(), None);
@@ -591,7 +600,10 @@ mod tests {
     fn held_safe_stops_ball_in_play_states_and_keeps_the_others() {
         let mut g = GameTracker::new(&blue());
         let mut s = Script::new();
-        assert_eq!(s.command(&mut g, Command::ForceStart, 0.1), GameState::Running);
+        assert_eq!(
+            s.command(&mut g, Command::ForceStart, 0.1),
+            GameState::Running
+        );
         assert_eq!(g.game().held_safe().state, GameState::Stop);
         s.command(&mut g, Command::DirectFreeBlue, 0.1);
         assert_eq!(g.game().held_safe().state, GameState::Stop);

@@ -16,7 +16,7 @@ use crate::command::{Commands, Kick, RobotCommand};
 use crate::config::{Config, KickMode, TeamColor};
 use crate::geometry::{Field, Vec2};
 use crate::proto::Referee;
-use crate::sim::baseline::{BaselineAi, Mode};
+use crate::sim::baseline::{BaselineAi, Mode, out_of_defense_areas};
 use crate::sim::team::TeamAi;
 use crate::world::{Ball, Robot, World};
 
@@ -86,7 +86,8 @@ impl TeamAi for PressAi {
             .iter()
             .filter(|r| r.id != 0)
             .map(|r| {
-                let t = crate::physics::time_2d(r.pos, r.vel, ball.pos, limits.vel_max, limits.acc_max);
+                let t =
+                    crate::physics::time_2d(r.pos, r.vel, ball.pos, limits.vel_max, limits.acc_max);
                 (r, t)
             })
             .collect();
@@ -100,7 +101,14 @@ impl TeamAi for PressAi {
             out.push(if ball_in_area {
                 // Not into a defense area after the ball: wait at its edge.
                 let spot = out_of_defense_areas(&field, ball.pos);
-                skills::go_to(&ctx, chaser, spot, angle_of(ball.pos - chaser.pos), &obs, &limits)
+                skills::go_to(
+                    &ctx,
+                    chaser,
+                    spot,
+                    angle_of(ball.pos - chaser.pos),
+                    &obs,
+                    &limits,
+                )
             } else {
                 play_ball(&ctx, world, chaser, &ball, &obs)
             });
@@ -112,7 +120,14 @@ impl TeamAi for PressAi {
             let cover = ball.pos + (goal - ball.pos).normalize() * 0.55;
             let obs = obstacles(world, second.id, &field, &ctx, true);
             let spot = out_of_defense_areas(&field, cover);
-            out.push(skills::go_to(&ctx, second, spot, angle_of(ball.pos - second.pos), &obs, &limits));
+            out.push(skills::go_to(
+                &ctx,
+                second,
+                spot,
+                angle_of(ball.pos - second.pos),
+                &obs,
+                &limits,
+            ));
         }
         // The wall: the three nearest their spots.
         let wall_spots: Vec<Vec2> = [-1.0f32, 0.0, 1.0]
@@ -129,13 +144,24 @@ impl TeamAi for PressAi {
             };
             let r = rest.remove(i);
             let obs = obstacles(world, r.id, &field, &ctx, true);
-            out.push(skills::go_to(&ctx, r, spot, angle_of(ball.pos - r.pos), &obs, &limits));
+            out.push(skills::go_to(
+                &ctx,
+                r,
+                spot,
+                angle_of(ball.pos - r.pos),
+                &obs,
+                &limits,
+            ));
         }
         // Markers: the opponents nearest our goal, except the one on the ball.
         let holder = world
             .theirs
             .iter()
-            .min_by(|a, b| (a.pos - ball.pos).norm().total_cmp(&(b.pos - ball.pos).norm()))
+            .min_by(|a, b| {
+                (a.pos - ball.pos)
+                    .norm()
+                    .total_cmp(&(b.pos - ball.pos).norm())
+            })
             .map(|r| r.id);
         let mut men: Vec<&Robot> = world
             .theirs
@@ -144,31 +170,53 @@ impl TeamAi for PressAi {
             .collect();
         men.sort_by(|a, b| a.pos.x.total_cmp(&b.pos.x).then(a.id.cmp(&b.id)));
         for man in men {
-            let Some((i, _)) = rest
-                .iter()
-                .enumerate()
-                .min_by(|a, b| (a.1.pos - man.pos).norm().total_cmp(&(b.1.pos - man.pos).norm()))
-            else {
+            let Some((i, _)) = rest.iter().enumerate().min_by(|a, b| {
+                (a.1.pos - man.pos)
+                    .norm()
+                    .total_cmp(&(b.1.pos - man.pos).norm())
+            }) else {
                 break;
             };
             let r = rest.remove(i);
-            let towards_ball = (ball.pos - man.pos).try_normalize(1e-6).unwrap_or(Vec2::new(1.0, 0.0));
+            let towards_ball = (ball.pos - man.pos)
+                .try_normalize(1e-6)
+                .unwrap_or(Vec2::new(1.0, 0.0));
             let spot = out_of_defense_areas(&field, man.pos + towards_ball * MARK_DISTANCE);
             let obs = obstacles(world, r.id, &field, &ctx, true);
-            out.push(skills::go_to(&ctx, r, spot, angle_of(ball.pos - r.pos), &obs, &limits));
+            out.push(skills::go_to(
+                &ctx,
+                r,
+                spot,
+                angle_of(ball.pos - r.pos),
+                &obs,
+                &limits,
+            ));
         }
         // More robots than men: hold the midfield.
         for (k, r) in rest.into_iter().enumerate() {
             let spot = Vec2::new(-1.0, (k as f32 - 1.0) * 1.5);
             let obs = obstacles(world, r.id, &field, &ctx, true);
-            out.push(skills::go_to(&ctx, r, spot, angle_of(ball.pos - r.pos), &obs, &limits));
+            out.push(skills::go_to(
+                &ctx,
+                r,
+                spot,
+                angle_of(ball.pos - r.pos),
+                &obs,
+                &limits,
+            ));
         }
         Commands { robots: out }
     }
 }
 
 /// The ball holder: shoot from range, clear long under pressure, else pass forward.
-fn play_ball(ctx: &SkillContext, world: &World, r: &Robot, ball: &Ball, obs: &[Obstacle]) -> RobotCommand {
+fn play_ball(
+    ctx: &SkillContext,
+    world: &World,
+    r: &Robot,
+    ball: &Ball,
+    obs: &[Obstacle],
+) -> RobotCommand {
     let field = world.field;
     let goal = field.their_goal();
     let from = ball.pos;
@@ -178,13 +226,22 @@ fn play_ball(ctx: &SkillContext, world: &World, r: &Robot, ball: &Ball, obs: &[O
         .any(|o| (o.pos - from).norm() < PRESSURE);
     let (dir, kick) = if (goal - from).norm() <= SHOT_RANGE {
         let aim = skills::best_shot(world, from, Some(r.id)).map_or(goal, |(p, _)| p);
-        (aim - from, Kick { mode: KickMode::Flat, speed: SHOT_SPEED })
+        (
+            aim - from,
+            Kick {
+                mode: KickMode::Flat,
+                speed: SHOT_SPEED,
+            },
+        )
     } else if pressed {
         let side = if from.y >= 0.0 { 1.0 } else { -1.0 };
         let aim = Vec2::new(field.half_length - 2.0, side * field.half_width * 0.5);
         (
             aim - from,
-            Kick { mode: KickMode::Chip, speed: ctx.config.kick.chip_max_speed },
+            Kick {
+                mode: KickMode::Chip,
+                speed: ctx.config.kick.chip_max_speed,
+            },
         )
     } else {
         match world
@@ -195,11 +252,20 @@ fn play_ball(ctx: &SkillContext, world: &World, r: &Robot, ball: &Ball, obs: &[O
         {
             Some(m) => {
                 let d = (m.pos - from).norm();
-                (m.pos - from, Kick { mode: KickMode::Flat, speed: (1.0 + 0.6 * d).clamp(2.5, 5.0) })
+                (
+                    m.pos - from,
+                    Kick {
+                        mode: KickMode::Flat,
+                        speed: (1.0 + 0.6 * d).clamp(2.5, 5.0),
+                    },
+                )
             }
             None => (
                 goal - from,
-                Kick { mode: KickMode::Chip, speed: ctx.config.kick.chip_max_speed },
+                Kick {
+                    mode: KickMode::Chip,
+                    speed: ctx.config.kick.chip_max_speed,
+                },
             ),
         }
     };
@@ -208,7 +274,13 @@ fn play_ball(ctx: &SkillContext, world: &World, r: &Robot, ball: &Ball, obs: &[O
 
 /// Both defense areas (rules: no field robot inside) and, for robots off the ball, the other
 /// robots.
-fn obstacles(world: &World, id: u32, field: &Field, ctx: &SkillContext, robots: bool) -> Vec<Obstacle> {
+fn obstacles(
+    world: &World,
+    id: u32,
+    field: &Field,
+    ctx: &SkillContext,
+    robots: bool,
+) -> Vec<Obstacle> {
     let m = ctx.limits.clearance;
     let hl = field.half_length;
     let hw = field.defense_width / 2.0;
@@ -230,19 +302,11 @@ fn obstacles(world: &World, id: u32, field: &Field, ctx: &SkillContext, robots: 
                 .iter()
                 .filter(|o| o.id != id)
                 .chain(world.theirs.iter())
-                .map(|o| Obstacle::Circle { center: o.pos, radius: r }),
+                .map(|o| Obstacle::Circle {
+                    center: o.pos,
+                    radius: r,
+                }),
         );
     }
     obs
-}
-
-/// `p` moved out of both defense areas (and a margin) along x.
-fn out_of_defense_areas(f: &Field, p: Vec2) -> Vec2 {
-    let margin = 0.25;
-    let edge = f.half_length - f.defense_depth - margin;
-    let mut p = p;
-    if p.x.abs() > edge && p.y.abs() < f.defense_width / 2.0 + margin {
-        p.x = edge.copysign(p.x);
-    }
-    p
 }
