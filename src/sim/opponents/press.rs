@@ -118,16 +118,8 @@ impl TeamAi for PressAi {
             let second = rest.remove(0);
             let goal = field.our_goal();
             let cover = ball.pos + (goal - ball.pos).normalize() * 0.55;
-            let obs = obstacles(world, second.id, &field, &ctx, true);
             let spot = out_of_defense_areas(&field, cover);
-            out.push(skills::go_to(
-                &ctx,
-                second,
-                spot,
-                angle_of(ball.pos - second.pos),
-                &obs,
-                &limits,
-            ));
+            out.push(off_ball(&ctx, world, second, spot, ball.pos));
         }
         // The wall: the three nearest their spots.
         let wall_spots: Vec<Vec2> = [-1.0f32, 0.0, 1.0]
@@ -135,23 +127,10 @@ impl TeamAi for PressAi {
             .map(|k| skills::defender_spot(&field, ball.pos, WALL_GAP, k * WALL_SPACING))
             .collect();
         for spot in wall_spots {
-            let Some((i, _)) = rest
-                .iter()
-                .enumerate()
-                .min_by(|a, b| (a.1.pos - spot).norm().total_cmp(&(b.1.pos - spot).norm()))
-            else {
+            let Some(r) = take_nearest(&mut rest, spot) else {
                 break;
             };
-            let r = rest.remove(i);
-            let obs = obstacles(world, r.id, &field, &ctx, true);
-            out.push(skills::go_to(
-                &ctx,
-                r,
-                spot,
-                angle_of(ball.pos - r.pos),
-                &obs,
-                &limits,
-            ));
+            out.push(off_ball(&ctx, world, r, spot, ball.pos));
         }
         // Markers: the opponents nearest our goal, except the one on the ball.
         let holder = world
@@ -170,43 +149,38 @@ impl TeamAi for PressAi {
             .collect();
         men.sort_by(|a, b| a.pos.x.total_cmp(&b.pos.x).then(a.id.cmp(&b.id)));
         for man in men {
-            let Some((i, _)) = rest.iter().enumerate().min_by(|a, b| {
-                (a.1.pos - man.pos)
-                    .norm()
-                    .total_cmp(&(b.1.pos - man.pos).norm())
-            }) else {
+            let Some(r) = take_nearest(&mut rest, man.pos) else {
                 break;
             };
-            let r = rest.remove(i);
             let towards_ball = (ball.pos - man.pos)
                 .try_normalize(1e-6)
                 .unwrap_or(Vec2::new(1.0, 0.0));
             let spot = out_of_defense_areas(&field, man.pos + towards_ball * MARK_DISTANCE);
-            let obs = obstacles(world, r.id, &field, &ctx, true);
-            out.push(skills::go_to(
-                &ctx,
-                r,
-                spot,
-                angle_of(ball.pos - r.pos),
-                &obs,
-                &limits,
-            ));
+            out.push(off_ball(&ctx, world, r, spot, ball.pos));
         }
         // More robots than men: hold the midfield.
         for (k, r) in rest.into_iter().enumerate() {
             let spot = Vec2::new(-1.0, (k as f32 - 1.0) * 1.5);
-            let obs = obstacles(world, r.id, &field, &ctx, true);
-            out.push(skills::go_to(
-                &ctx,
-                r,
-                spot,
-                angle_of(ball.pos - r.pos),
-                &obs,
-                &limits,
-            ));
+            out.push(off_ball(&ctx, world, r, spot, ball.pos));
         }
         Commands { robots: out }
     }
+}
+
+/// A robot off the ball: to `spot`, facing the ball, round the other robots and out of the
+/// defense areas.
+fn off_ball(ctx: &SkillContext, world: &World, r: &Robot, spot: Vec2, ball: Vec2) -> RobotCommand {
+    let obs = obstacles(world, r.id, &world.field, ctx, true);
+    skills::go_to(ctx, r, spot, angle_of(ball - r.pos), &obs, &ctx.limits)
+}
+
+/// Takes the robot of `rest` nearest `p` out of it.
+fn take_nearest<'a>(rest: &mut Vec<&'a Robot>, p: Vec2) -> Option<&'a Robot> {
+    let (i, _) = rest
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1.pos - p).norm().total_cmp(&(b.1.pos - p).norm()))?;
+    Some(rest.remove(i))
 }
 
 /// The ball holder: shoot from range, clear long under pressure, else pass forward.
