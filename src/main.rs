@@ -36,7 +36,8 @@ enum Command {
         #[arg(long, value_name = "IP")]
         interface: Option<std::net::Ipv4Addr>,
     },
-    /// Play a whole match in the embedded simulator and print the result.
+    /// Play a whole match and print the result: in the embedded simulator (fast), or over the
+    /// network in real time (`--simulator sim|grsim`).
     Match(tikitaka::cli::match_::MatchArgs),
     /// Run the embedded simulator as a grSim-compatible network server.
     Sim(tikitaka::cli::sim::SimArgs),
