@@ -96,8 +96,22 @@ impl SweepPipeline {
                 let spawned = std::thread::Builder::new()
                     .name("sweep".into())
                     .spawn(move || {
+                        // A thread pool of its own: on rayon's global pool the tick's small
+                        // parallel jobs (the markers' opponent sweep) would queue behind this
+                        // whole sweep and the tick would wait for it after all.
+                        let pool = rayon::ThreadPoolBuilder::new()
+                            .num_threads(
+                                std::thread::available_parallelism().map_or(2, |n| n.get()),
+                            )
+                            .thread_name(|i| format!("sweep-{i}"))
+                            .build()
+                            .ok();
                         while let Ok(job) = job_rx.recv() {
-                            if done_tx.send(sweep(&mut sweeper, job)).is_err() {
+                            let finished = match &pool {
+                                Some(p) => p.install(|| sweep(&mut sweeper, job)),
+                                None => sweep(&mut sweeper, job),
+                            };
+                            if done_tx.send(finished).is_err() {
                                 break;
                             }
                         }
