@@ -14,7 +14,7 @@ echo "== GPU equality tests (bit-equal to the reference except near-ties)"
 cargo test --release --locked --test sweep_gpu -- --nocapture
 echo "== one scene, each backend"
 for b in gpu cpu; do
-  target/release/tikitaka sweep --random 42 --backend "$b" --repeat 20 --compare-reference 2>&1 | tail -4
+  target/release/tikitaka sweep --random 42 --backend "$b" --repeat 20 --compare-reference 2>/dev/null | head -4
 done
 if [ -z "${QUICK:-}" ]; then
   echo "== criterion: gpu and cpu"
