@@ -98,20 +98,13 @@ impl Rung {
 
 pub fn run(a: &LadderArgs, config: &Config) -> anyhow::Result<()> {
     anyhow::ensure!(a.matches > 0, "--matches must be at least 1");
-    anyhow::ensure!(
-        a.seconds.is_finite() && a.seconds > 0.0,
-        "--seconds must be positive, is {}",
-        a.seconds
-    );
+    super::ensure_positive("seconds", a.seconds)?;
     for name in std::iter::once(&a.team).chain(&a.opponents) {
         team::create(name, TeamColor::Blue, config).map_err(anyhow::Error::msg)?;
     }
     let mut config = config.clone();
     config.sim.referee.half_seconds = (a.seconds / 2.0) as f32;
-    let r = &config.sim.referee;
-    let limit = a.seconds
-        + (r.half_time_seconds + 4.0 * (r.stop_seconds + r.prepare_seconds)) as f64
-        + 60.0;
+    let limit = super::match_::match_limit(&config, a.seconds);
     let jobs: Vec<(usize, u64)> = (0..a.opponents.len())
         .flat_map(|o| (0..a.matches).map(move |i| (o, i)))
         .collect();

@@ -42,13 +42,16 @@ pub struct MatchArgs {
     pub simulator: crate::cli::netmatch::Simulator,
 }
 
+/// Simulated seconds after which a match of `seconds` playing time is cut off: two halves, the
+/// break, and room for the stoppage that ends each half.
+pub fn match_limit(config: &Config, seconds: f64) -> f64 {
+    let r = &config.sim.referee;
+    seconds + (r.half_time_seconds + 4.0 * (r.stop_seconds + r.prepare_seconds)) as f64 + 60.0
+}
+
 /// Plays the match and returns its report.
 pub fn play(args: &MatchArgs, config: &Config) -> anyhow::Result<MatchReport> {
-    anyhow::ensure!(
-        args.seconds.is_finite() && args.seconds > 0.0,
-        "--seconds must be positive, is {}",
-        args.seconds
-    );
+    super::ensure_positive("seconds", args.seconds)?;
     let mut config = config.clone();
     config.sim.referee.half_seconds = (args.seconds / 2.0) as f32;
     let seed = args.seed.unwrap_or(config.sim.seed);
@@ -61,13 +64,8 @@ pub fn play(args: &MatchArgs, config: &Config) -> anyhow::Result<MatchReport> {
             .with_context(|| format!("cannot create log file {}", path.display()))?;
         runner = runner.with_recorder(&config, seed, Recorder::new(writer));
     }
-    let r = &config.sim.referee;
-    // Two halves, the break, and room for the stoppage that ends each half.
-    let limit = args.seconds
-        + (r.half_time_seconds + 4.0 * (r.stop_seconds + r.prepare_seconds)) as f64
-        + 60.0;
     let report = runner
-        .run(limit, args.realtime)
+        .run(match_limit(&config, args.seconds), args.realtime)
         .context("while recording the match")?;
     if let Some(rec) = runner.take_recorder() {
         let path = args

@@ -2,6 +2,15 @@
 //! parsed arguments and explicit endpoints, so `main.rs` only parses and dispatches and tests
 //! can call the handlers directly.
 
+/// `--FLAG` must be a positive, finite number of seconds.
+pub fn ensure_positive(flag: &str, seconds: f64) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        seconds.is_finite() && seconds > 0.0,
+        "--{flag} must be positive, is {seconds}"
+    );
+    Ok(())
+}
+
 pub mod eval;
 pub mod flood;
 pub mod heatmap;

@@ -174,11 +174,7 @@ fn name(c: TeamColor) -> &'static str {
 
 /// Runs the game controller until the match ends (or the playing time plus stoppages runs out).
 pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeReport> {
-    anyhow::ensure!(
-        args.seconds.is_finite() && args.seconds > 0.0,
-        "--seconds must be positive, is {}",
-        args.seconds
-    );
+    super::ensure_positive("seconds", args.seconds)?;
     let mut config = config.clone();
     config.sim.referee.half_seconds = (args.seconds / 2.0) as f32;
     let n = &config.network;
@@ -231,8 +227,8 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
     while !gc.is_over() && started.elapsed().as_secs_f64() < limit {
         anyhow::ensure!(
             saw_vision || started.elapsed() < NO_VISION_TIMEOUT,
-            "no vision on {vision_ep} for {} s: is the simulator running (grSim: \
-             ../shared/tools/grsim/grsim.sh start; ours: tikitaka sim --no-referee)?",
+            "no vision on {vision_ep} for {} s: is the simulator running (grSim: its \
+             grsim.sh start; ours: tikitaka sim --no-referee)?",
             NO_VISION_TIMEOUT.as_secs()
         );
         // Everything vision sent since the last tick.

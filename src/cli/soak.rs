@@ -133,15 +133,8 @@ fn referee_packet(n: u64, command_start_us: u64, now_us: u64) -> Referee {
 
 /// Runs the soak and returns its figures.
 pub fn soak(args: &SoakArgs, config: &Config) -> anyhow::Result<SoakReport> {
-    anyhow::ensure!(
-        args.seconds.is_finite() && args.seconds > 0.0,
-        "--seconds must be positive, is {}",
-        args.seconds
-    );
-    anyhow::ensure!(
-        args.command_seconds.is_finite() && args.command_seconds > 0.0,
-        "--command-seconds must be positive"
-    );
+    super::ensure_positive("seconds", args.seconds)?;
+    super::ensure_positive("command-seconds", args.command_seconds)?;
     let n = &config.network;
     let vision = Endpoint::new(n.vision_group, n.vision_port).on(n.interface);
     let referee = Endpoint::new(n.referee_group, n.referee_port).on(n.interface);
@@ -258,15 +251,7 @@ pub fn run(args: &SoakArgs, config: &Config) -> anyhow::Result<()> {
             r.rss_baseline_mb, r.rss_end_mb, r.rss_growth_mb, args.max_rss_growth_mb, r.rss_max_mb
         );
         for (name, t) in [("blue", &r.blue), ("yellow", &r.yellow)] {
-            println!(
-                "  {name:>6}: {} ticks, tick p50 {:.2} ms p99 {:.2} ms worst {:.2} ms, {} late command frames, {} ticks with a robot left without a command",
-                t.ticks,
-                t.p50_tick_ms,
-                t.p99_tick_ms,
-                t.worst_tick_ms,
-                t.late_frames,
-                t.robots_left_without_command
-            );
+            println!("  {name:>6}: {t}");
         }
         println!("  {}", if r.ok { "ok" } else { "FAILED" });
     }

@@ -55,6 +55,21 @@ pub struct RunTotals {
     pub robots_left_without_command: u64,
 }
 
+impl std::fmt::Display for RunTotals {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} ticks, tick p50 {:.2} ms p99 {:.2} ms worst {:.2} ms, {} command frames late, {} ticks with a robot left without a command",
+            self.ticks,
+            self.p50_tick_ms,
+            self.p99_tick_ms,
+            self.worst_tick_ms,
+            self.late_frames,
+            self.robots_left_without_command
+        )
+    }
+}
+
 /// Tick times over a whole run in a fixed histogram (10 µs bins up to 50 ms), so an hour of
 /// ticks costs no memory growth.
 struct TickHistogram {
@@ -145,15 +160,7 @@ pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
     let totals = std::sync::Arc::new(std::sync::Mutex::new(RunTotals::default()));
     let result = run_with_totals(config, seconds, totals.clone()).await;
     if let Ok(t) = totals.lock() {
-        tracing::info!(
-            "run ended: {} ticks, tick p50 {:.2} ms p99 {:.2} ms worst {:.2} ms, {} command frames late, {} ticks with a robot left without a command",
-            t.ticks,
-            t.p50_tick_ms,
-            t.p99_tick_ms,
-            t.worst_tick_ms,
-            t.late_frames,
-            t.robots_left_without_command
-        );
+        tracing::info!("run ended: {t}");
     }
     result
 }
