@@ -202,6 +202,9 @@ pub struct RobotConfig {
     pub kicker_offset: f32,
     /// Fastest turn (rad/s) while pivoting round a ball held on the dribbler.
     pub pivot_turn: f32,
+    /// Time (s) from a command until the robot is seen to follow it (vision latency, radio,
+    /// motors): the rule guard brakes before a forbidden zone this much earlier.
+    pub reaction_time: f32,
 }
 
 impl Default for RobotConfig {
@@ -215,6 +218,7 @@ impl Default for RobotConfig {
             height: 0.15,
             kicker_offset: 0.073,
             pivot_turn: 5.0,
+            reaction_time: 0.1,
         }
     }
 }
@@ -910,6 +914,7 @@ impl Config {
             ("robot.height", r.height),
             ("robot.kicker_offset", r.kicker_offset),
             ("robot.pivot_turn", r.pivot_turn),
+            ("robot.reaction_time", r.reaction_time),
             ("opponent.vel_max", self.opponent.vel_max),
             ("opponent.acc_max", self.opponent.acc_max),
             ("kick.flat_max_speed", self.kick.flat_max_speed),

@@ -533,7 +533,8 @@ impl Team {
             .zip(ball_zone(NO_TOUCH_BALL_CLEARANCE - 0.1));
         let ours_area = guard::defense_zone(f, true, GUARD_OWN_AREA_MARGIN);
         let their_area = guard::defense_zone(f, false, GUARD_THEIR_AREA_MARGIN);
-        guard::apply(out, &world.ours, skill.period, skill.limits.vel_max, |id| {
+        let delay = skill.period.max(skill.config.robot.reaction_time);
+        guard::apply(out, &world.ours, delay, skill.limits.vel_max, |id| {
             let is_leader = Some(id) == leader;
             let mut z = common.clone();
             if !is_leader {

@@ -163,7 +163,8 @@ pub fn kick_ball(
             radius: 0.09 + BALL_RADIUS + 0.025,
             vel: ball.vel,
         };
-        vel = super::guard::limit(robot, vel, &[zone], ctx.period, limits.vel_max);
+        let delay = ctx.period.max(ctx.config.robot.reaction_time);
+        vel = super::guard::limit(robot, vel, &[zone], delay, limits.vel_max);
     }
     RobotCommand {
         id: robot.id,

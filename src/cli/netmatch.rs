@@ -23,7 +23,8 @@ pub enum Simulator {
     Grsim,
 }
 
-/// Plays the match; `blue` and `yellow` must be "ai" (the sparring teams only play in-process).
+/// Plays the match; `blue` and `yellow` must be "ai" or "idle" (no team runs for that colour);
+/// the sparring teams only play in-process.
 pub fn play(
     seconds: f64,
     blue: &str,
@@ -33,9 +34,9 @@ pub fn play(
 ) -> anyhow::Result<(RefereeReport, [RunTotals; 2])> {
     for (color, name) in [("blue", blue), ("yellow", yellow)] {
         anyhow::ensure!(
-            name == "ai",
-            "--{color} {name}: over the network only `ai` plays, pass --{color} ai (the sparring teams play in the \
-             embedded simulator)"
+            name == "ai" || name == "idle",
+            "--{color} {name}: over the network only `ai` plays (or `idle`: no team), pass --{color} ai (the \
+             sparring teams play in the embedded simulator)"
         );
     }
     let n = &config.network;
@@ -72,13 +73,17 @@ pub fn play(
         json: false,
     };
     let report = runtime.block_on(async {
-        let teams = [TeamColor::Blue, TeamColor::Yellow].map(|color| {
-            tokio::spawn(run_with_totals(
-                team_config(color),
-                None,
-                totals[crate::sim::referee::team_index(color)].clone(),
-            ))
-        });
+        let teams: Vec<_> = [(TeamColor::Blue, blue), (TeamColor::Yellow, yellow)]
+            .into_iter()
+            .filter(|(_, name)| *name == "ai")
+            .map(|(color, _)| {
+                tokio::spawn(run_with_totals(
+                    team_config(color),
+                    None,
+                    totals[crate::sim::referee::team_index(color)].clone(),
+                ))
+            })
+            .collect();
         let config = config.clone();
         let result = tokio::task::spawn_blocking(move || referee(&args, &config)).await;
         for t in teams {

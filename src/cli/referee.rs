@@ -18,7 +18,7 @@ use crate::config::{Config, TeamColor};
 use crate::io::decode::{Counters, decode_vision};
 use crate::io::multicast::{Endpoint, receiver_std, sender_std};
 use crate::proto::{GrSimBallReplacement, GrSimPacket, GrSimReplacement, GrSimRobotReplacement};
-use crate::sim::referee::{FoulKind, GameController, RefAction, RefEventKind};
+use crate::sim::referee::{FoulKind, GameController, RefAction, RefEvent, RefEventKind};
 use crate::sim::world::{SimRobot, SimWorld, WorldEvent, robots_per_team};
 use crate::world::Frame;
 use crate::world::tracker::Tracker;
@@ -46,6 +46,47 @@ pub struct RefereeArgs {
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Moves every timestamp of a game-controller message (which counts from its own epoch) onto
+/// the wall clock, as the league's game controller sends them: a team that measures a set
+/// piece's time from `command_timestamp` against `packet_timestamp` needs both on one clock.
+fn to_wall_clock(msg: &mut crate::proto::Referee) {
+    let now = (crate::live::unix_now() * 1e6) as u64;
+    let shift = |t: u64| (t as i128 + now as i128 - msg.packet_timestamp as i128).max(0) as u64;
+    msg.command_timestamp = shift(msg.command_timestamp);
+    msg.packet_timestamp = now;
+}
+
+/// One line of the event log: when, what, and for a foul where the robot and the ball were.
+fn describe(e: &RefEvent, world: &SimWorld) -> String {
+    let at = |p: crate::geometry::Vec2| format!("({:.2}, {:.2})", p.x, p.y);
+    let what = match e.kind {
+        RefEventKind::Foul { team, robot, kind } => {
+            let pos = world
+                .robot_index(team, robot)
+                .map(|i| at(world.robots[i].pos))
+                .unwrap_or_else(|| "?".into());
+            format!(
+                "foul {} by {} {robot} at {pos}, ball at {}",
+                kind.name(),
+                name(team),
+                at(world.ball.pos)
+            )
+        }
+        RefEventKind::Goal { by } => format!("goal for {}", name(by)),
+        RefEventKind::BallOut { line, last_touch } => format!(
+            "ball out over the {line:?} line at {}, last touched by {}",
+            at(world.ball.pos),
+            last_touch.map_or("nobody", name)
+        ),
+        RefEventKind::PlacementStart { team, target } => {
+            format!("placement for {} to {}", name(team), at(target))
+        }
+        RefEventKind::PlacedBySimulator { target } => format!("ball put at {}", at(target)),
+        other => format!("{other:?}"),
+    };
+    format!("referee {:7.2} s: {what}", e.time)
 }
 
 /// The vision picture as the game controller reads it (global frame), kept in a `SimWorld`
@@ -224,6 +265,7 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
     let mut counters = Counters::default();
     let mut buf = vec![0u8; 65536];
     let mut saw_vision = false;
+    let mut logged = 0;
     while !gc.is_over() && started.elapsed().as_secs_f64() < limit {
         anyhow::ensure!(
             saw_vision || started.elapsed() < NO_VISION_TIMEOUT,
@@ -256,7 +298,12 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
         if saw_vision {
             let tracked = tracker.world(crate::live::unix_now(), &frame);
             let events = mirror.update(&tracked, time, ball_radius);
-            for action in gc.update(&mirror.world, &events) {
+            let actions = gc.update(&mirror.world, &events);
+            for e in &gc.events[logged..] {
+                tracing::info!("{}", describe(e, &mirror.world));
+            }
+            logged = gc.events.len();
+            for action in actions {
                 if args.no_replacement {
                     continue;
                 }
@@ -275,7 +322,7 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
         let changed = last_sent.is_none_or(|(_, c)| c != msg.command_counter);
         let due = last_sent.is_none_or(|(t, _)| t.elapsed() >= Duration::from_millis(100));
         if changed || due {
-            msg.packet_timestamp = (crate::live::unix_now() * 1e6) as u64;
+            to_wall_clock(&mut msg);
             if let Err(e) = out.send_to(&msg.encode_to_vec(), referee_ep.target()) {
                 tracing::warn!("referee packet to {referee_ep} failed: {e}");
             }
@@ -292,7 +339,7 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
     }
     // The final state, once more.
     let mut last = gc.message();
-    last.packet_timestamp = (crate::live::unix_now() * 1e6) as u64;
+    to_wall_clock(&mut last);
     let _ = out.send_to(&last.encode_to_vec(), referee_ep.target());
     let mut fouls: BTreeMap<&'static str, BTreeMap<&'static str, u32>> = BTreeMap::new();
     for c in [TeamColor::Blue, TeamColor::Yellow] {

@@ -33,9 +33,10 @@ pub fn create(name: &str, color: TeamColor, config: &Config) -> Result<Box<dyn T
         "press" => Ok(Box::new(super::opponents::press::PressAi::new(
             color, config,
         ))),
+        "idle" => Ok(Box::new(super::opponents::idle::IdleAi)),
         "ai" => Ok(ai_team(color, config)),
         other => Err(format!(
-            "unknown team AI `{other}` (known: ai, baseline, press)"
+            "unknown team AI `{other}` (known: ai, baseline, press, idle)"
         )),
     }
 }

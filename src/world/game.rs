@@ -438,7 +438,15 @@ impl GameTracker {
             let state = self.state_for(command, prev);
             self.game.command = command;
             self.game.state = state;
+            // The set piece's clock starts at the command's own timestamp when that is on the
+            // packets' clock; a referee whose command timestamp is not (years off, or in the
+            // future) would otherwise end every set piece at once or never.
             let command_time = r.command_timestamp as f64 * 1e-6;
+            let command_time = if command_time <= time + 1.0 && time - command_time <= 600.0 {
+                command_time.min(time)
+            } else {
+                time
+            };
             self.set_piece = match state {
                 GameState::Kickoff(_) | GameState::Penalty(_) => Some(SetPiece {
                     ball_start: None,
@@ -682,6 +690,24 @@ mod tests {
         );
         s.action_left_us = Some(0);
         assert_eq!(s.tick(&mut g, 0.1), GameState::Running);
+    }
+
+    #[test]
+    fn command_timestamp_on_another_clock_does_not_end_their_kickoff() {
+        // A referee whose command timestamps count from another epoch (years before its packet
+        // timestamps): their kickoff must still last its 10 s, not end at once.
+        let mut g = GameTracker::new(&blue());
+        let mut s = Script::new();
+        s.time_us = 1_766_000_000_000_000;
+        s.command(&mut g, Command::PrepareKickoffYellow, 0.1);
+        s.time_us += 100_000;
+        s.command = Command::NormalStart;
+        s.counter += 1;
+        s.command_time_us = 1_700_000_000_000_000;
+        g.push_referee(&s.packet());
+        assert_eq!(g.game().state, GameState::Kickoff(Owner::Theirs));
+        assert_eq!(s.tick(&mut g, 5.0), GameState::Kickoff(Owner::Theirs));
+        assert_eq!(s.tick(&mut g, 5.1), GameState::Running);
     }
 
     #[test]

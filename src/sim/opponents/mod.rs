@@ -6,5 +6,7 @@
 //! - `press` ([`press`]): chases the ball holder with two robots, marks the likeliest receivers
 //!   man to man, a wall of three in front of its defense area, the keeper on the line; shoots
 //!   hard from up to 6 m and clears long under pressure. The style that beat us in grSim.
+//! - `idle` ([`idle`]): sends nothing; its robots stand where they are.
 
+pub mod idle;
 pub mod press;
