@@ -897,7 +897,16 @@ impl Team {
             &obs_no_ball,
             &skill.limits,
         );
-        if cmd.kick.is_some() {
+        if let Some(k) = cmd.kick {
+            tracing::debug!(
+                "kick t={:.2} robot {} at ({:.2},{:.2}) facing {:.1} deg, wanted {:.1} deg: {k:?} ({decision:?})",
+                world.time,
+                leader.id,
+                leader.pos.x,
+                leader.pos.y,
+                leader.orientation.to_degrees(),
+                dir.y.atan2(dir.x).to_degrees()
+            );
             if let Some(p) = self.pass.as_mut() {
                 p.kicked = true;
                 p.since = world.time;
@@ -943,12 +952,13 @@ impl Team {
         if matches!(d, Decision::Shoot { .. } | Decision::Clear { .. }) {
             self.held = Some((leader.id, d, world.time));
         }
-        if self.trace_robot.is_some() {
-            eprintln!(
-                "decide t={:.2} leader {} ball ({:.2},{:.2}): {d:?}",
-                world.time, leader.id, ball.pos.x, ball.pos.y
-            );
-        }
+        tracing::debug!(
+            "decide t={:.2} leader {} ball ({:.2},{:.2}): {d:?}",
+            world.time,
+            leader.id,
+            ball.pos.x,
+            ball.pos.y
+        );
         d
     }
 

@@ -4,6 +4,7 @@ use std::io::Write;
 
 /// A config file that moves every port `tikitaka` opens to `base..base + 8` (loopback, CPU
 /// sweep), so tests that run at the same time do not meet on the default ports.
+#[allow(dead_code)] // not every test binary uses both helpers
 pub fn ports_config(name: &str, base: u16) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("tikitaka-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -1,0 +1,103 @@
+//! Our team in grSim, the league's simulator: `tikitaka match --simulator grsim` against a team
+//! that sends nothing (`--yellow idle`), refereed by `tikitaka referee`, 60 s of playing time.
+//! It must score and commit no foul.
+//!
+//! grSim is not part of this repository. The test finds its start script through
+//! `TIKITAKA_GRSIM` (the path of `grsim.sh`), else at `../shared/tools/grsim/grsim.sh` beside the
+//! checkout; without one it says that it skipped, unless `TIKITAKA_REQUIRE_GRSIM=1` (CI), where
+//! it fails. grSim binds fixed ports (one per machine): a grSim already running is not touched.
+
+mod common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn grsim_script() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("TIKITAKA_GRSIM") {
+        return Some(PathBuf::from(p));
+    }
+    let beside = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/grsim/grsim.sh");
+    beside.exists().then_some(beside)
+}
+
+/// Skips (with one line saying why), or fails where grSim is required.
+fn skip(why: &str) {
+    if std::env::var("TIKITAKA_REQUIRE_GRSIM").is_ok_and(|v| v == "1") {
+        panic!("TIKITAKA_REQUIRE_GRSIM=1 but {why}");
+    }
+    eprintln!("skipped: {why} (set TIKITAKA_GRSIM to the path of grsim.sh to run this test)");
+}
+
+/// Stops the grSim this test started, also when an assertion fails.
+struct Running {
+    script: PathBuf,
+    home: PathBuf,
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        let _ = Command::new(&self.script)
+            .arg("stop")
+            .env("GRSIM_HOME", &self.home)
+            .output();
+    }
+}
+
+#[test]
+fn our_team_scores_against_idle_robots_in_grsim_without_a_foul() {
+    let Some(script) = grsim_script() else {
+        skip("no grSim found (TIKITAKA_GRSIM unset, no ../shared/tools/grsim)");
+        return;
+    };
+    let home = std::env::temp_dir().join(format!("tikitaka-grsim-test-{}", std::process::id()));
+    let start = Command::new(&script)
+        .arg("start")
+        .env("GRSIM_HOME", &home)
+        .output()
+        .expect("run grsim.sh start");
+    if !start.status.success() {
+        skip(&format!(
+            "grsim.sh start failed: {}",
+            String::from_utf8_lossy(&start.stderr).trim()
+        ));
+        return;
+    }
+    let _grsim = Running {
+        script: script.clone(),
+        home,
+    };
+    let config = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/grsim.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_tikitaka"))
+        .args(["--config", config.to_str().unwrap(), "match"])
+        .args(["--simulator", "grsim", "--seconds", "60"])
+        .args(["--blue", "ai", "--yellow", "idle", "--json"])
+        .env("RUST_LOG", "info")
+        .output()
+        .expect("run tikitaka match --simulator grsim");
+    let r = common::json(&out);
+    // The referee's event log (goals, outs, fouls with positions) for whoever reads a failure.
+    eprintln!("{}", String::from_utf8_lossy(&out.stderr));
+    eprintln!("{r}");
+    assert!(out.status.success(), "{r}");
+    let referee = &r["referee"];
+    assert_eq!(referee["ended"], true, "the match did not end: {r}");
+    assert_eq!(referee["bad_datagrams"], 0, "{r}");
+    assert!(
+        referee["vision_frames"].as_u64().unwrap() > 5000,
+        "grSim's vision did not come through: {r}"
+    );
+    let goals = referee["score"]["blue"].as_u64().unwrap();
+    assert!(goals >= 1, "no goal against idle robots in 60 s: {r}");
+    assert_eq!(referee["score"]["yellow"], 0, "{r}");
+    let fouls: Vec<String> = referee["fouls"]["blue"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .filter(|(_, n)| n.as_u64() != Some(0))
+        .map(|(k, n)| format!("{k} {n}"))
+        .collect();
+    assert!(fouls.is_empty(), "our fouls: {fouls:?}: {r}");
+    let run = &r["blue_run"];
+    assert_eq!(run["robots_left_without_command"], 0, "{r}");
+    assert!(run["ticks"].as_u64().unwrap() > 3000, "{r}");
+}
