@@ -68,6 +68,8 @@ pub enum SideChoice {
 pub struct TeamConfig {
     pub color: TeamColor,
     pub side: SideChoice,
+    /// The AI `run` plays: "ai" (ours) or a sparring team ("baseline", "press", "idle").
+    pub ai: String,
 }
 
 impl Default for TeamConfig {
@@ -75,6 +77,7 @@ impl Default for TeamConfig {
         Self {
             color: TeamColor::Blue,
             side: SideChoice::Referee,
+            ai: "ai".into(),
         }
     }
 }

@@ -31,6 +31,10 @@ enum Command {
         /// Our colour, overriding `team.color`.
         #[arg(long)]
         color: Option<tikitaka::config::TeamColor>,
+        /// The AI to play, overriding `team.ai`: "ai" (ours), or a sparring team to practise
+        /// against ("baseline", "press", "idle").
+        #[arg(long)]
+        ai: Option<String>,
         /// Interface to join vision and referee on [config: network.interface, default
         /// 127.0.0.1: this machine only; a field needs its network's interface address].
         #[arg(long, value_name = "IP")]
@@ -185,10 +189,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Run {
             seconds,
             color,
+            ai,
             interface,
         } => {
             if let Some(c) = color {
                 config.team.color = c;
+            }
+            if let Some(ai) = ai {
+                config.team.ai = ai;
             }
             if let Some(i) = interface {
                 config.network.interface = i;

@@ -37,7 +37,8 @@ pub struct MatchArgs {
     pub json: bool,
     /// Where to play: in-process (fast), or over the network in real time against our
     /// simulator (`sim`, started here) or a running grSim (`grsim`, with
-    /// `--config config/grsim.toml`), both teams through `run` and our `referee`.
+    /// `--config config/grsim.toml`), both teams through `run` (any of the AIs; `idle` runs
+    /// nothing) and our `referee`.
     #[arg(long, value_enum, default_value = "embedded")]
     pub simulator: crate::cli::netmatch::Simulator,
 }

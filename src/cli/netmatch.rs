@@ -23,8 +23,8 @@ pub enum Simulator {
     Grsim,
 }
 
-/// Plays the match; `blue` and `yellow` must be "ai" or "idle" (no team runs for that colour);
-/// the sparring teams only play in-process.
+/// Plays the match: each colour's AI by name (`team.ai`: ours, "ai", or a sparring team), run
+/// through the real `run` path; "idle" runs nothing for that colour (its robots stand still).
 pub fn play(
     seconds: f64,
     blue: &str,
@@ -32,12 +32,9 @@ pub fn play(
     simulator: Simulator,
     config: &Config,
 ) -> anyhow::Result<(RefereeReport, [RunTotals; 2])> {
-    for (color, name) in [("blue", blue), ("yellow", yellow)] {
-        anyhow::ensure!(
-            name == "ai" || name == "idle",
-            "--{color} {name}: over the network only `ai` plays (or `idle`: no team), pass --{color} ai (the \
-             sparring teams play in the embedded simulator)"
-        );
+    for (color, name) in [(TeamColor::Blue, blue), (TeamColor::Yellow, yellow)] {
+        crate::sim::team::create(name, color, config)
+            .map_err(|e| anyhow::anyhow!("--{}: {e}", if color == TeamColor::Blue { "blue" } else { "yellow" }))?;
     }
     let n = &config.network;
     let stop = Arc::new(AtomicBool::new(false));
@@ -54,9 +51,10 @@ pub fn play(
     } else {
         None
     };
-    let team_config = |color: TeamColor| {
+    let team_config = |color: TeamColor, ai: &str| {
         let mut c = config.clone();
         c.team.color = color;
+        c.team.ai = ai.to_string();
         c.radio.backend = RadioBackend::Grsim;
         c
     };
@@ -75,10 +73,10 @@ pub fn play(
     let report = runtime.block_on(async {
         let teams: Vec<_> = [(TeamColor::Blue, blue), (TeamColor::Yellow, yellow)]
             .into_iter()
-            .filter(|(_, name)| *name == "ai")
-            .map(|(color, _)| {
+            .filter(|(_, name)| *name != "idle")
+            .map(|(color, name)| {
                 tokio::spawn(run_with_totals(
-                    team_config(color),
+                    team_config(color, name),
                     None,
                     totals[crate::sim::referee::team_index(color)].clone(),
                 ))

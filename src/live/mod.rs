@@ -155,6 +155,65 @@ pub(crate) fn spawn_receiver<T: Send + 'static>(
     Ok(())
 }
 
+/// What decides: our team, or a sparring team (`team.ai`) for practice matches over the
+/// network. A sparring team reads the referee packets as they come, as in the embedded
+/// simulator; without a referee it plays as after FORCE_START, like ours does.
+enum Brain {
+    Ours(Box<Team>),
+    Sparring {
+        ai: Box<dyn crate::sim::team::TeamAi>,
+        referee: Option<Referee>,
+    },
+}
+
+impl Brain {
+    fn new(config: &Config) -> anyhow::Result<Self> {
+        Ok(match config.team.ai.as_str() {
+            "ai" => Brain::Ours(Box::new(Team::live(config))),
+            name => Brain::Sparring {
+                ai: crate::sim::team::create(name, config.team.color, config)
+                    .map_err(|e| anyhow::anyhow!("team.ai: {e}"))?,
+                referee: None,
+            },
+        })
+    }
+
+    fn name(&self) -> &str {
+        match self {
+            Brain::Ours(_) => "ai",
+            Brain::Sparring { ai, .. } => ai.name(),
+        }
+    }
+
+    fn push_referee(&mut self, r: Referee) {
+        if let Brain::Sparring { referee, .. } = self {
+            *referee = Some(r);
+        }
+    }
+
+    fn tick(
+        &mut self,
+        world: &crate::world::World,
+        ctx: &Context,
+        designated: Option<crate::geometry::Vec2>,
+    ) -> Commands {
+        match self {
+            Brain::Ours(team) => {
+                // Where the referee will put the ball: kept clear in STOP, as in the sim.
+                team.set_designated(designated);
+                team.tick(world, ctx)
+            }
+            Brain::Sparring { ai, referee } => {
+                let free_play = Referee {
+                    command: crate::proto::referee::Command::ForceStart as i32,
+                    ..Default::default()
+                };
+                ai.tick(world, referee.as_ref().unwrap_or(&free_play))
+            }
+        }
+    }
+}
+
 /// Runs the team until Ctrl-C (or for `seconds`, when given), then prints the run's totals.
 pub async fn run(config: Config, seconds: Option<f64>) -> anyhow::Result<()> {
     let totals = std::sync::Arc::new(std::sync::Mutex::new(RunTotals::default()));
@@ -195,11 +254,12 @@ pub async fn run_with_totals(
 
     let mut tracker = Tracker::new(&config);
     let mut game = GameTracker::new(&config);
-    let mut team = Team::live(&config);
+    let mut brain = Brain::new(&config)?;
     let mut radio = Radio::open(&config, config.team.color).await?;
     tracing::info!(
-        "running as {:?}: vision {vision_ep}, referee {referee_ep}, radio {}",
+        "running as {:?} ({}): vision {vision_ep}, referee {referee_ep}, radio {}",
         config.team.color,
+        brain.name(),
         radio.name()
     );
     let period = Duration::from_secs_f64(1.0 / config.radio.rate_hz);
@@ -229,6 +289,7 @@ pub async fn run_with_totals(
                 }
                 Some(Input::Referee(r)) => {
                     game.push_referee(&r);
+                    brain.push_referee(r);
                     saw_referee = true;
                     last_referee = Instant::now();
                 }
@@ -266,9 +327,7 @@ pub async fn run_with_totals(
                     } else {
                         Context::free_play(&config)
                     };
-                    // Where the referee will put the ball: kept clear in STOP, as in the sim.
-                    team.set_designated(game.game().designated_position);
-                    team.tick(&world, &ctx)
+                    brain.tick(&world, &ctx, game.game().designated_position)
                 };
                 let tick_us = tick_start.elapsed().as_micros() as u32;
                 stats.tick_us.push(tick_us);

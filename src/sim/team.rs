@@ -12,8 +12,8 @@ use crate::config::{Config, TeamColor};
 use crate::proto::Referee;
 use crate::world::{Ball, Robot, World};
 
-/// A team AI the simulator can play.
-pub trait TeamAi {
+/// A team AI the simulator can play (and `run`, over the network: hence `Send`).
+pub trait TeamAi: Send {
     /// One decision per vision frame.
     fn tick(&mut self, world: &World, referee: &Referee) -> Commands;
 

@@ -135,6 +135,7 @@ mod tests {
         let mut team = TeamConfig {
             color: TeamColor::Blue,
             side: SideChoice::Referee,
+            ..Default::default()
         };
         assert!(!Frame::resolve(&team, None).flip);
         assert!(Frame::resolve(&team, Some(true)).flip);

@@ -574,6 +574,7 @@ mod tests {
         c.team = TeamConfig {
             color: TeamColor::Blue,
             side: SideChoice::Referee,
+            ..Default::default()
         };
         c
     }
