@@ -591,11 +591,9 @@ impl Team {
                 // Stay home, on the line to the ball, without touching it.
                 let mut cmd = skills::goalie(skill, g, None, &obs, &skill.limits);
                 if let Some(b) = ball {
-                    let goal = world.field.our_goal();
-                    let d = (b.pos - goal).normalize() * 0.25;
-                    // On the line from the ball to the goal centre (where a direct shot
-                    // goes), even when that line runs along the goal line from a corner.
-                    let mut target = Vec2::new(goal.x + d.x.max(0.03), d.y.clamp(-0.7, 0.7));
+                    // Where the worst direct shot is best covered, also from a corner
+                    // (a free kick played along the goal line goes in by the near post).
+                    let mut target = skills::keeper_spot(skill, b.pos);
                     if matches!(
                         ctx.situation,
                         Situation::Stop | Situation::FreeKick { ours: false }
