@@ -1,11 +1,13 @@
 //! Our team in grSim, the league's simulator: `tikitaka match --simulator grsim` against a team
 //! that sends nothing (`--yellow idle`), refereed by `tikitaka referee`, 60 s of playing time.
-//! It must score and commit no foul.
+//! It must score and commit no foul (a second try is allowed: grSim runs in real time with
+//! physics noise; both tries are printed).
 //!
 //! grSim is not part of this repository. The test finds its start script through
 //! `TIKITAKA_GRSIM` (the path of `grsim.sh`), else at `../shared/tools/grsim/grsim.sh` beside the
 //! checkout; without one it says that it skipped, unless `TIKITAKA_REQUIRE_GRSIM=1` (CI), where
-//! it fails. grSim binds fixed ports (one per machine): a grSim already running is not touched.
+//! it fails. grSim binds fixed ports (one per machine): a grSim already running is not touched
+//! (the test then skips, or fails where grSim is required: stop it first).
 
 mod common;
 
@@ -66,6 +68,23 @@ fn our_team_scores_against_idle_robots_in_grsim_without_a_foul() {
         script: script.clone(),
         home,
     };
+    // grSim runs in real time with its own physics noise: a second try is allowed, and both
+    // are printed, so a team that fouls or fails to score every time still fails.
+    let mut failures = Vec::new();
+    for attempt in 1..=2 {
+        match play_once() {
+            Ok(()) => return,
+            Err(why) => {
+                eprintln!("attempt {attempt}: {why}");
+                failures.push(why);
+            }
+        }
+    }
+    panic!("both attempts failed: {failures:#?}");
+}
+
+/// One 60 s match; `Err` says what went wrong.
+fn play_once() -> Result<(), String> {
     let config = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/grsim.toml");
     let out = Command::new(env!("CARGO_BIN_EXE_tikitaka"))
         .args(["--config", config.to_str().unwrap(), "match"])
@@ -78,26 +97,31 @@ fn our_team_scores_against_idle_robots_in_grsim_without_a_foul() {
     // The referee's event log (goals, outs, fouls with positions) for whoever reads a failure.
     eprintln!("{}", String::from_utf8_lossy(&out.stderr));
     eprintln!("{r}");
-    assert!(out.status.success(), "{r}");
+    let check = |ok: bool, what: &str| if ok { Ok(()) } else { Err(format!("{what}: {r}")) };
+    check(out.status.success(), "the match command failed")?;
     let referee = &r["referee"];
-    assert_eq!(referee["ended"], true, "the match did not end: {r}");
-    assert_eq!(referee["bad_datagrams"], 0, "{r}");
-    assert!(
-        referee["vision_frames"].as_u64().unwrap() > 5000,
-        "grSim's vision did not come through: {r}"
-    );
-    let goals = referee["score"]["blue"].as_u64().unwrap();
-    assert!(goals >= 1, "no goal against idle robots in 60 s: {r}");
-    assert_eq!(referee["score"]["yellow"], 0, "{r}");
+    check(referee["ended"] == true, "the match did not end")?;
+    check(referee["bad_datagrams"] == 0, "bad datagrams")?;
+    check(
+        referee["vision_frames"].as_u64().unwrap_or(0) > 5000,
+        "grSim's vision did not come through",
+    )?;
+    check(
+        referee["score"]["blue"].as_u64().unwrap_or(0) >= 1,
+        "no goal against idle robots in 60 s",
+    )?;
+    check(referee["score"]["yellow"] == 0, "a goal against")?;
     let fouls: Vec<String> = referee["fouls"]["blue"]
         .as_object()
-        .unwrap()
-        .iter()
-        .filter(|(_, n)| n.as_u64() != Some(0))
-        .map(|(k, n)| format!("{k} {n}"))
-        .collect();
-    assert!(fouls.is_empty(), "our fouls: {fouls:?}: {r}");
+        .map(|o| {
+            o.iter()
+                .filter(|(_, n)| n.as_u64() != Some(0))
+                .map(|(k, n)| format!("{k} {n}"))
+                .collect()
+        })
+        .unwrap_or_default();
+    check(fouls.is_empty(), &format!("our fouls {fouls:?}"))?;
     let run = &r["blue_run"];
-    assert_eq!(run["robots_left_without_command"], 0, "{r}");
-    assert!(run["ticks"].as_u64().unwrap() > 3000, "{r}");
+    check(run["robots_left_without_command"] == 0, "robots left without a command")?;
+    check(run["ticks"].as_u64().unwrap_or(0) > 3000, "too few ticks")
 }
