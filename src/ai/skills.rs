@@ -163,8 +163,9 @@ pub fn kick_ball(
             radius: 0.09 + BALL_RADIUS + 0.025,
             vel: ball.vel,
         };
-        let delay = ctx.period.max(ctx.config.robot.reaction_time);
-        vel = super::guard::limit(robot, vel, &[zone], delay, limits.vel_max);
+        // Not a rule zone: one frame of delay (the reaction time would keep the robot from
+        // ever closing in to take a ball off the goal line).
+        vel = super::guard::limit(robot, vel, &[zone], ctx.period, limits.vel_max);
     }
     RobotCommand {
         id: robot.id,
