@@ -97,7 +97,13 @@ fn play_once() -> Result<(), String> {
     // The referee's event log (goals, outs, fouls with positions) for whoever reads a failure.
     eprintln!("{}", String::from_utf8_lossy(&out.stderr));
     eprintln!("{r}");
-    let check = |ok: bool, what: &str| if ok { Ok(()) } else { Err(format!("{what}: {r}")) };
+    let check = |ok: bool, what: &str| {
+        if ok {
+            Ok(())
+        } else {
+            Err(format!("{what}: {r}"))
+        }
+    };
     check(out.status.success(), "the match command failed")?;
     let referee = &r["referee"];
     check(referee["ended"] == true, "the match did not end")?;
@@ -122,6 +128,9 @@ fn play_once() -> Result<(), String> {
         .unwrap_or_default();
     check(fouls.is_empty(), &format!("our fouls {fouls:?}"))?;
     let run = &r["blue_run"];
-    check(run["robots_left_without_command"] == 0, "robots left without a command")?;
+    check(
+        run["robots_left_without_command"] == 0,
+        "robots left without a command",
+    )?;
     check(run["ticks"].as_u64().unwrap_or(0) > 3000, "too few ticks")
 }

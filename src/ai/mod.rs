@@ -591,8 +591,8 @@ impl Team {
                 // Stay home, on the line to the ball, without touching it.
                 let mut cmd = skills::goalie(skill, g, None, &obs, &skill.limits);
                 if let Some(b) = ball {
-                    // Where the worst direct shot is best covered, also from a corner
-                    // (a free kick played along the goal line goes in by the near post).
+                    // The spot the keeper takes in play: from a corner it stands by the near
+                    // post (a free kick played along the goal line goes in there).
                     let mut target = skills::keeper_spot(skill, b.pos);
                     if matches!(
                         ctx.situation,

@@ -436,7 +436,7 @@ pub fn goalie(
         let reach = approach_from_field(ctx, ball.pos, dir);
         return kick_ball(ctx, robot, ball, reach, None, true, &[], limits);
     }
-    // Otherwise: where the worst shot from the ball is best covered (`ai::keeper`).
+    // Otherwise: on the line from the goal centre towards the ball.
     let target = keeper_spot(ctx, ball.pos);
     go_to(
         ctx,

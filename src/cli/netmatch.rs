@@ -34,7 +34,7 @@ pub fn play(
 ) -> anyhow::Result<(RefereeReport, [RunTotals; 2])> {
     for (color, name) in [(TeamColor::Blue, blue), (TeamColor::Yellow, yellow)] {
         crate::sim::team::create(name, color, config)
-            .map_err(|e| anyhow::anyhow!("--{}: {e}", if color == TeamColor::Blue { "blue" } else { "yellow" }))?;
+            .map_err(|e| anyhow::anyhow!("--{}: {e}", super::referee::name(color)))?;
     }
     let n = &config.network;
     let stop = Arc::new(AtomicBool::new(false));

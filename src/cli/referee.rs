@@ -206,7 +206,7 @@ pub struct RefereeReport {
     pub ended: bool,
 }
 
-fn name(c: TeamColor) -> &'static str {
+pub(crate) fn name(c: TeamColor) -> &'static str {
     match c {
         TeamColor::Blue => "blue",
         TeamColor::Yellow => "yellow",

@@ -162,7 +162,8 @@ enum Brain {
     Ours(Box<Team>),
     Sparring {
         ai: Box<dyn crate::sim::team::TeamAi>,
-        referee: Option<Referee>,
+        /// The newest referee packet; FORCE_START until the first arrives.
+        referee: Referee,
     },
 }
 
@@ -173,7 +174,10 @@ impl Brain {
             name => Brain::Sparring {
                 ai: crate::sim::team::create(name, config.team.color, config)
                     .map_err(|e| anyhow::anyhow!("team.ai: {e}"))?,
-                referee: None,
+                referee: Referee {
+                    command: crate::proto::referee::Command::ForceStart as i32,
+                    ..Default::default()
+                },
             },
         })
     }
@@ -187,7 +191,7 @@ impl Brain {
 
     fn push_referee(&mut self, r: Referee) {
         if let Brain::Sparring { referee, .. } = self {
-            *referee = Some(r);
+            *referee = r;
         }
     }
 
@@ -203,13 +207,7 @@ impl Brain {
                 team.set_designated(designated);
                 team.tick(world, ctx)
             }
-            Brain::Sparring { ai, referee } => {
-                let free_play = Referee {
-                    command: crate::proto::referee::Command::ForceStart as i32,
-                    ..Default::default()
-                };
-                ai.tick(world, referee.as_ref().unwrap_or(&free_play))
-            }
+            Brain::Sparring { ai, referee } => ai.tick(world, referee),
         }
     }
 }
