@@ -137,6 +137,9 @@ pub struct RadioConfig {
     pub serial_device: String,
     pub serial_baud: u32,
     pub vision_timeout: f64,
+    /// Seconds a kick request that stays set is held off after it was sent once (see
+    /// `io::radio::KickLatch`).
+    pub kick_rearm: f64,
 }
 
 impl Default for RadioConfig {
@@ -147,6 +150,7 @@ impl Default for RadioConfig {
             serial_device: "/dev/ttyUSB0".into(),
             serial_baud: 115200,
             vision_timeout: 0.1,
+            kick_rearm: crate::io::radio::KICK_REARM,
         }
     }
 }
@@ -894,6 +898,7 @@ impl Config {
         };
         positive("radio.rate_hz", self.radio.rate_hz);
         positive("radio.vision_timeout", self.radio.vision_timeout);
+        positive("radio.kick_rearm", self.radio.kick_rearm);
         let f = &self.field;
         for (k, v) in [
             ("field.length", f.length),

@@ -59,6 +59,42 @@ fn flat_kick_of_4_m_s_goes_5_89_m_and_stops_after_4_06_s() {
 }
 
 #[test]
+fn a_kick_sent_before_the_ball_touches_the_kicker_is_lost() {
+    // grSim kicks only if the ball touches the kicker in the step the command arrives; a robot
+    // that asks a frame early and then runs into the ball only pushes it.
+    let mut w = lone_robot(Vec2::new(-4.0, 0.0));
+    let i = blue0(&w);
+    let ball = w.ball.pos;
+    w.teleport_robot(TeamColor::Blue, 0, Vec2::new(-4.05, 0.0), 0.0);
+    let kick = Kick {
+        mode: KickMode::Flat,
+        speed: 4.0,
+    };
+    let drive = |kick| RobotInput {
+        vel: Vec2::new(0.8, 0.0),
+        kick,
+        ..Default::default()
+    };
+    w.set_input(TeamColor::Blue, 0, drive(Some(kick)));
+    w.step();
+    assert!(w.robots[i].input.kick.is_none(), "a request lives one step");
+    // Keep driving into the ball without asking again.
+    for _ in 0..30 {
+        w.set_input(TeamColor::Blue, 0, drive(None));
+        w.step();
+    }
+    let kicked = w
+        .take_events()
+        .iter()
+        .any(|e| matches!(e, WorldEvent::Kick { .. }));
+    assert!(!kicked, "no kick without a request while the ball touches");
+    assert!(
+        (w.ball.pos - ball).norm() > 0.01,
+        "the robot pushed the ball on"
+    );
+}
+
+#[test]
 fn kick_is_capped_and_fires_once() {
     let mut w = lone_robot(Vec2::new(-4.0, 0.0));
     let kick = Kick {

@@ -89,6 +89,10 @@ const GUARD_THEIR_AREA_MARGIN: f32 = 0.09 + 0.03;
 /// turn, so that marking never becomes pushing.
 const MARKER_MIN_GAP: f32 = 0.3;
 
+/// Ball speed (m/s) along the planned pass's direction at which the pass counts as kicked
+/// (less for slower passes: 0.6 of the pass's speed).
+const PASS_SEEN_SPEED: f32 = 0.8;
+
 /// The pass the team is playing: the kicker's aim and the receiver's target.
 #[derive(Clone, Copy, Debug)]
 struct PassPlan {
@@ -267,6 +271,7 @@ impl Team {
             self.last_situation = Some(ctx.situation);
         }
         self.update_no_touch(world);
+        self.observe_kick(world);
         let field = world.field;
         let config = self.config.clone();
         let skill = Self::skill_context(&config, &field, ctx.situation);
@@ -342,6 +347,20 @@ impl Team {
             );
         }
         Commands { robots: out }
+    }
+
+    /// Marks the planned pass as kicked once the ball is seen leaving along its direction:
+    /// only then does the receiver play it and the kicker let it go.
+    fn observe_kick(&mut self, world: &World) {
+        let (Some(plan), Some(ball)) = (self.pass.as_mut(), world.ball) else {
+            return;
+        };
+        let speed = ball.vel.norm();
+        let seen = (0.6 * plan.kick.speed).clamp(0.3, PASS_SEEN_SPEED);
+        if !plan.kicked && speed > seen && ball.vel.dot(&plan.dir) > 0.85 * speed {
+            plan.kicked = true;
+            plan.since = world.time;
+        }
     }
 
     /// Clears the double-touch ban once another robot has touched the ball.
@@ -818,7 +837,8 @@ impl Team {
         }
         // A moving ball (not our own kick leaving): go and meet it first.
         let just_kicked = self.pass.is_some_and(|p| p.kicked && p.kicker == leader.id);
-        if ball.vel.norm() > 0.6 && !just_kicked {
+        // (A ball on the leader's own dribbler moves with it: that one it keeps.)
+        if ball.vel.norm() > 0.6 && !just_kicked && !skills::ball_at_kicker(skill, leader, ball) {
             return skills::receive(skill, leader, ball, &obs_no_ball, &skill.limits);
         }
         let set_piece = matches!(
@@ -905,13 +925,9 @@ impl Team {
                 leader.orientation.to_degrees(),
                 dir.y.atan2(dir.x).to_degrees()
             );
-            if let Some(p) = self.pass.as_mut() {
-                p.kicked = true;
-                p.since = world.time;
-            }
-            if set_piece {
-                self.no_touch = Some(leader.id);
-            }
+            // Not yet `kicked`, nor the set-piece kick taken: a kicker fires only if the ball
+            // touches it as the command arrives, so the kick counts once the ball is seen to
+            // go (`observe_kick`, and the set-piece spot check above).
         }
         cmd
     }

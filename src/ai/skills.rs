@@ -72,6 +72,9 @@ pub fn wrap(a: f32) -> f32 {
 /// Heading error (rad) at which a pivoting robot kicks: it is still turning then, so tighter
 /// than a kick from behind the ball.
 const PIVOT_KICK_ERROR: f32 = 0.035;
+/// Gap (m) between ball and kicker at which a kick fires: grSim's kicker senses the ball up
+/// to ~1 cm off its face.
+const KICK_GAP: f32 = 0.008;
 
 /// Whether the ball sits at `robot`'s kicker (on the dribbler), moving with the robot.
 pub fn ball_at_kicker(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
@@ -107,9 +110,15 @@ pub fn kick_ball(
     let lateral = (rel - dir * along).norm();
     let heading_err = wrap(face - robot.orientation).abs();
     let touch = ctx.touch_distance();
+    // Kick only when the ball will touch the kicker as the command arrives: grSim kicks only
+    // then (gap under ~1 cm), and a kick sent early is lost while the robot runs on into the
+    // ball and bumps it away.
+    let gap = -along - touch;
+    let closing = (robot.vel - ball.vel).dot(&dir).max(0.0);
+    let kick_lands = gap <= 0.025 && gap - closing * ctx.period <= KICK_GAP;
     if may_dribble && kick.is_some() && ball_at_kicker(ctx, robot, ball) {
         let mut cmd = pivot_with_ball(ctx, robot, ball, face, obstacles, limits);
-        if heading_err < PIVOT_KICK_ERROR {
+        if heading_err < PIVOT_KICK_ERROR && kick_lands {
             cmd.kick = kick;
         }
         return cmd;
@@ -128,7 +137,7 @@ pub fn kick_ball(
         let side = rel - dir * along;
         let approach = if kick.is_some() { 0.8 } else { 0.5 };
         let vel = dir * approach - side * 4.0 + ball.vel;
-        let at_kicker = (-along) <= touch + 0.025 && lateral < 0.03 && heading_err < 0.12;
+        let at_kicker = kick_lands && lateral < 0.03 && heading_err < 0.12;
         let vel = super::motion::cap(vel, limits.vel_max);
         return RobotCommand {
             id: robot.id,
@@ -280,6 +289,9 @@ pub fn one_touch_shot(
         mode: KickMode::Flat,
         speed: ctx.config.kick.flat_max_speed,
     });
+    // The dribbler catches the ball if the kick misses the moment it arrives (grSim fires
+    // only while the ball touches the kicker, a few ms for a ball that bounces off).
+    cmd.dribbler = 1.0;
     Some(cmd)
 }
 

@@ -45,10 +45,11 @@ impl Radio {
     pub async fn open(config: &Config, color: TeamColor) -> anyhow::Result<Self> {
         let n = &config.network;
         let chip = config.ball.chip.angle_deg;
+        let rearm = config.radio.kick_rearm;
         Ok(match config.radio.backend {
             RadioBackend::Grsim => Radio::GrSim {
                 socket: unicast_sender(resolve(&n.simulator_host, n.grsim_command_port)?).await?,
-                encoder: GrSimEncoder::new(color, chip),
+                encoder: GrSimEncoder::new(color, chip, rearm),
                 status: Counters::default(),
             },
             RadioBackend::Simulation => {
@@ -59,7 +60,7 @@ impl Radio {
                 Radio::Simulation {
                     ours: unicast_sender(resolve(&n.simulator_host, ours)?).await?,
                     other: unicast_sender(resolve(&n.simulator_host, other)?).await?,
-                    encoder: SimProtoEncoder::new(chip, 1000.0),
+                    encoder: SimProtoEncoder::new(chip, 1000.0, rearm),
                     feedback: Counters::default(),
                 }
             }
@@ -72,7 +73,7 @@ impl Radio {
                     })?;
                 Radio::Serial {
                     port,
-                    encoder: SerialEncoder::default(),
+                    encoder: SerialEncoder::new(rearm),
                 }
             }
             RadioBackend::None => Radio::None,

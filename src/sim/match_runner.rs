@@ -12,6 +12,7 @@ use super::world::{SimWorld, WorldEvent, robots_per_team};
 use crate::config::{Config, TeamColor};
 use crate::geometry::Vec2;
 use crate::io::logfile::{LogError, LogWriter, MessageType};
+use crate::io::radio::KickLatch;
 use crate::proto::Referee;
 use crate::proto::referee::Command;
 use crate::world::World;
@@ -244,6 +245,9 @@ pub struct MatchRunner<W: Write> {
     /// Both teams' kicks are wanted ball speeds; the simulated kickers get them divided by
     /// this (`kick.efficiency`), as a radio does.
     kick_efficiency: f32,
+    /// Per team (blue, yellow): what a radio does to kick requests before they reach the
+    /// robots (sent once, then held off), so that a team meets the same kicker as in grSim.
+    kick_latches: [KickLatch; 2],
 }
 
 impl<W: Write> MatchRunner<W> {
@@ -262,6 +266,10 @@ impl<W: Write> MatchRunner<W> {
         gc.set_can_place_ball(TeamColor::Yellow, yellow.can_place_ball());
         Self {
             kick_efficiency: config.kick.efficiency,
+            kick_latches: [
+                KickLatch::new(config.radio.kick_rearm),
+                KickLatch::new(config.radio.kick_rearm),
+            ],
             steps_per_tick: config.sim.step_hz / config.sim.tick_hz,
             tick_dt: 1.0 / config.sim.tick_hz as f64,
             world,
@@ -318,9 +326,13 @@ impl<W: Write> MatchRunner<W> {
             let positive = self.gc.on_positive_half(p.color);
             let truth = team_view(&self.world, p.color, positive);
             let view = p.perception.perceive(&packets, &truth, &referee);
-            let commands =
+            let mut commands =
                 p.ai.tick(&view, &referee)
                     .with_kicker_speeds(self.kick_efficiency);
+            let latch = &mut self.kick_latches[team_index(p.color)];
+            for c in &mut commands.robots {
+                c.kick = latch.filter(c.id, c.kick, self.world.time);
+            }
             apply_commands(&mut self.world, p.color, positive, &commands);
         }
         let mut events = Vec::new();

@@ -9,7 +9,7 @@
 use super::referee::{GameController, RefAction};
 use super::shapes::rotate;
 use super::vision::VisionSim;
-use super::world::{RobotInput, SimWorld, robots_per_team};
+use super::world::{RobotInput, SimWorld, WorldEvent, robots_per_team};
 use crate::command::Kick;
 use crate::config::{Config, KickMode, TeamColor};
 use crate::geometry::Vec2;
@@ -196,15 +196,15 @@ pub fn serve(
             world.step();
             events.extend(world.take_events());
         }
-        // A kick fires once: clear it from the stored command too.
-        for (i, slot) in inputs.iter_mut().enumerate() {
-            if let Some(s) = slot {
-                if world.robots[i].input.kick.is_none() && s.input.kick.is_some() {
-                    s.input.kick = None;
-                    stats.kicks += 1;
-                }
-            }
+        // A command's kick is tried in the first step after it arrived only (as in grSim):
+        // clear it from the stored command, which keeps driving the robot until the next one.
+        for s in inputs.iter_mut().flatten() {
+            s.input.kick = None;
         }
+        stats.kicks += events
+            .iter()
+            .filter(|e| matches!(e, WorldEvent::Kick { .. }))
+            .count() as u64;
         if let (Some(gc), Some(out)) = (gc.as_mut(), referee_out.as_ref()) {
             for a in gc.update(&world, &events) {
                 match a {

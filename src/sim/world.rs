@@ -20,7 +20,9 @@ use rand_chacha::ChaCha8Rng;
 pub struct RobotInput {
     pub vel: Vec2,
     pub angular: f32,
-    /// Fires once, the first step the ball is at the kicker, then clears.
+    /// Fires if the ball is at the kicker in the next step, and clears after that step either
+    /// way: grSim kicks only when the ball touches the kicker as the command arrives (a kick
+    /// sent a frame early is lost), and this simulator must not be kinder.
     pub kick: Option<Kick>,
     pub dribbler: f32,
 }
@@ -198,6 +200,9 @@ impl SimWorld {
         self.move_robots(dt);
         self.robot_contacts();
         self.kick_and_dribble();
+        for r in &mut self.robots {
+            r.input.kick = None;
+        }
         if self.dribbling.is_none() {
             self.move_ball(dt);
         }

@@ -16,11 +16,12 @@ pub struct GrSimEncoder {
 impl GrSimEncoder {
     /// `chip_angle_deg` splits a chip's speed into grSim's kickspeedx (horizontal) and
     /// kickspeedz (vertical).
-    pub fn new(color: TeamColor, chip_angle_deg: f32) -> Self {
+    /// `kick_rearm`: see `KickLatch`.
+    pub fn new(color: TeamColor, chip_angle_deg: f32, kick_rearm: f64) -> Self {
         Self {
             color,
             chip_angle: chip_angle_deg.to_radians(),
-            latch: KickLatch::new(0.25),
+            latch: KickLatch::new(kick_rearm),
         }
     }
 
@@ -88,7 +89,7 @@ mod tests {
 
     #[test]
     fn velocities_go_out_in_the_robot_frame_and_chips_are_split() {
-        let mut enc = GrSimEncoder::new(TeamColor::Yellow, 45.0);
+        let mut enc = GrSimEncoder::new(TeamColor::Yellow, 45.0, 0.25);
         let mut cmd = RobotCommand::stop(3);
         cmd.vel = Vec2::new(0.0, 1.0);
         cmd.angular = 2.0;

@@ -31,10 +31,15 @@ pub fn to_local(cmd: &RobotCommand, orientation: f32) -> LocalVelocity {
     }
 }
 
+/// Default of `radio.kick_rearm` (s): three frames at 60 Hz.
+pub const KICK_REARM: f64 = 0.05;
+
 /// Sends each kick request once, then holds it off: grSim (and real kickers) fire again, weaker,
 /// when a kick stays set while the ball still touches the robot. A request re-arms after a frame
-/// without one, or after `rearm_after` seconds of continuous requests (the first one may have
-/// been sent before the ball reached the kicker).
+/// without one, or after `rearm_after` seconds of continuous requests: grSim kicks only if the
+/// ball touches the kicker in the step the command arrives, so a request sent a frame before the
+/// ball got there is lost, and a long hold-off (0.25 s once) let the robot push the ball off its
+/// kicker before the retry.
 #[derive(Clone, Debug)]
 pub struct KickLatch {
     rearm_after: f64,

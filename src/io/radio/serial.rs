@@ -62,10 +62,7 @@ pub struct SerialEncoder {
 
 impl Default for SerialEncoder {
     fn default() -> Self {
-        Self {
-            seq: 0,
-            latch: KickLatch::new(0.25),
-        }
+        Self::new(super::KICK_REARM)
     }
 }
 
@@ -74,6 +71,14 @@ fn sat_i16(v: f32) -> i16 {
 }
 
 impl SerialEncoder {
+    /// `kick_rearm`: see `KickLatch`.
+    pub fn new(kick_rearm: f64) -> Self {
+        Self {
+            seq: 0,
+            latch: KickLatch::new(kick_rearm),
+        }
+    }
+
     /// The frame for this tick; robots beyond 16 or with ids over 255 are left out.
     pub fn encode(
         &mut self,

@@ -17,11 +17,12 @@ pub struct SimProtoEncoder {
 }
 
 impl SimProtoEncoder {
-    pub fn new(chip_angle_deg: f32, dribbler_max_rpm: f32) -> Self {
+    /// `kick_rearm`: see `KickLatch`.
+    pub fn new(chip_angle_deg: f32, dribbler_max_rpm: f32, kick_rearm: f64) -> Self {
         Self {
             chip_angle_deg,
             dribbler_max_rpm,
-            latch: KickLatch::new(0.25),
+            latch: KickLatch::new(kick_rearm),
         }
     }
 
@@ -84,7 +85,7 @@ mod tests {
 
     #[test]
     fn local_velocity_kick_angle_and_dribbler() {
-        let mut enc = SimProtoEncoder::new(45.0, 1000.0);
+        let mut enc = SimProtoEncoder::new(45.0, 1000.0, 0.25);
         let mut cmd = RobotCommand::stop(5);
         cmd.vel = Vec2::new(2.0, 0.0);
         cmd.dribbler = 0.5;
