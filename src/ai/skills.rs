@@ -72,9 +72,10 @@ pub fn wrap(a: f32) -> f32 {
 /// Heading error (rad) at which a pivoting robot kicks: it is still turning then, so tighter
 /// than a kick from behind the ball.
 const PIVOT_KICK_ERROR: f32 = 0.035;
-/// Gap (m) between ball and kicker at which a kick fires: grSim's kicker senses the ball up
-/// to ~1 cm off its face.
-const KICK_GAP: f32 = 0.008;
+/// Gap (m) between the ball and the kicker face at `touch_distance` within which a kick
+/// fires: grSim's kicker senses the ball up to ~1.8 cm beyond it (its plate sits 7.5 mm
+/// further out), and holds a ball on the dribbler 1.7 cm out.
+const KICK_GAP: f32 = 0.018;
 
 /// Whether the ball sits at `robot`'s kicker (on the dribbler), moving with the robot.
 pub fn ball_at_kicker(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {

@@ -183,7 +183,10 @@ impl SimWorld {
         }
     }
 
-    /// Whether the ball touches robot `i`'s kicker (grSim's infrared sensor).
+    /// Whether the ball touches robot `i`'s kicker (grSim's infrared sensor). grSim's kicker
+    /// plate sits 0.0805 m out (centre-from-kicker 0.073 plus its 5 mm thickness) and senses a
+    /// ball centre up to 0.0315 m beyond its middle: up to ~1.8 cm past contact with a face at
+    /// `front`; a ball its dribbler holds sits there, 1.7 cm out.
     pub fn ball_at_kicker(&self, i: usize) -> bool {
         let r = &self.robots[i];
         if !r.present || self.ball.z > 0.05 {
@@ -191,7 +194,7 @@ impl SimWorld {
         }
         let q = rotate(self.ball.pos - r.pos, -r.orientation);
         let br = self.cfg.ball_radius;
-        q.x >= self.body.front - 0.005 && q.x <= self.body.front + br + 0.012 && q.y.abs() <= 0.05
+        q.x >= self.body.front - 0.005 && q.x <= self.body.front + br + 0.018 && q.y.abs() <= 0.04
     }
 
     /// One physics step of `1 / step_hz`.
