@@ -119,6 +119,17 @@ pub fn decide(
     }
 }
 
+/// An opponent's centre this close to the ball (m) has it or is about to play it.
+pub const CONTESTED_WITHIN: f32 = 0.3;
+
+/// Whether an opponent is at the ball (see [`CONTESTED_WITHIN`]).
+pub fn contested(world: &World, ball: &Ball) -> bool {
+    world
+        .theirs
+        .iter()
+        .any(|t| (t.pos - ball.pos).norm() < CONTESTED_WITHIN)
+}
+
 /// Opponents nearer the ball than this (m) press the leader: it clears the way it faces.
 pub const PRESSED_WITHIN: f32 = 1.2;
 

@@ -939,6 +939,14 @@ impl Team {
         ball: &Ball,
         skill: &SkillContext,
     ) -> Decision {
+        // An opponent at the ball: no time to walk round it to a pass or a shot; play it away
+        // first time, from the side the leader comes from (in grSim a lone attacker kept the
+        // ball in our half for minutes while ours circled it).
+        if ball.pos.x < 0.0 && attack::contested(world, ball) {
+            self.pass = None;
+            self.held = None;
+            return attack::clearance(world, leader, ball, &self.config);
+        }
         // Keep an unkicked plan for a while, so the receiver can get there.
         if let Some(p) = self.pass
             && !p.kicked
