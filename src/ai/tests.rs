@@ -109,3 +109,35 @@ fn the_sweep_planner_passes_to_the_free_teammate() {
         other => panic!("expected a pass, got {other:?}"),
     }
 }
+
+#[test]
+fn a_ball_at_an_opponent_in_our_half_is_played_away_first_time() {
+    // grSim, against the baseline: its lone attacker stood at the ball in our half (ball at
+    // (-2.51, 1.99), attacker at (-2.37, 2.06), one of ours at (-2.38, 2.35)) and the ball stayed
+    // there for minutes while ours circled it to line up a pass to a free teammate.
+    let mut w = World::empty(Field::default());
+    let ball = Ball::at_rest(Vec2::new(-2.51, 1.99));
+    w.ball = Some(ball);
+    w.ours.push(Robot::at_rest(0, Vec2::new(-5.8, 0.0), 0.0));
+    w.ours.push(Robot::at_rest(1, Vec2::new(-2.38, 2.35), -1.9));
+    w.ours.push(Robot::at_rest(2, Vec2::new(0.5, 2.5), 0.0));
+    w.theirs.push(Robot::at_rest(
+        5,
+        Vec2::new(-2.37, 2.06),
+        std::f32::consts::PI,
+    ));
+    w.theirs
+        .push(Robot::at_rest(0, Vec2::new(5.8, 0.0), std::f32::consts::PI));
+    let config = Config::default();
+    let mut team = Team::new(&config);
+    let skill = Team::skill_context(&config, &w.field, Situation::Running);
+    let leader = w.ours[1];
+    match team.decide(&w, &leader, &ball, &skill) {
+        Decision::Clear { dir, .. } => {
+            // Up the field (never towards our goal), from the side the leader is on.
+            assert!(dir.x > 0.3, "cleared towards {dir:?}");
+            assert!(dir.y < 0.0, "cleared towards {dir:?}");
+        }
+        d => panic!("not played away first time: {d:?}"),
+    }
+}
