@@ -48,6 +48,9 @@ enum Command {
     /// Our game controller over the network (grSim or `sim --no-referee`): referee packets,
     /// goals, outs, ball placement by replacement, fouls; prints the score at the end.
     Referee(tikitaka::cli::referee::RefereeArgs),
+    /// Measure a grSim-compatible simulator over the network (grSim or `sim --no-referee`):
+    /// a ball put down moving at 1/2/4/6 m/s, a robot at 1 and 6 m/s, flat kicks, a chip.
+    Probe(tikitaka::cli::probe::ProbeArgs),
     /// Hold `run` against the embedded simulator for a long time with a referee cycling
     /// through every command: memory growth, worst tick, robots left without commands.
     Soak(tikitaka::cli::soak::SoakArgs),
@@ -214,6 +217,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Match(a) => tikitaka::cli::match_::run(&a, &config)?,
         Command::Sim(a) => tikitaka::cli::sim::run(&a, &config)?,
         Command::Referee(a) => tikitaka::cli::referee::run(&a, &config)?,
+        Command::Probe(a) => tikitaka::cli::probe::run(&a, &config)?,
         Command::Soak(a) => tikitaka::cli::soak::run(&a, &config)?,
         Command::Flood(a) => tikitaka::cli::flood::run(&a, &config)?,
         Command::Config => print!("{config}"),

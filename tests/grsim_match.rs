@@ -11,62 +11,14 @@
 
 mod common;
 
+use common::GrSim;
 use std::path::PathBuf;
 use std::process::Command;
 
-fn grsim_script() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("TIKITAKA_GRSIM") {
-        return Some(PathBuf::from(p));
-    }
-    let beside = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/grsim/grsim.sh");
-    beside.exists().then_some(beside)
-}
-
-/// Skips (with one line saying why), or fails where grSim is required.
-fn skip(why: &str) {
-    if std::env::var("TIKITAKA_REQUIRE_GRSIM").is_ok_and(|v| v == "1") {
-        panic!("TIKITAKA_REQUIRE_GRSIM=1 but {why}");
-    }
-    eprintln!("skipped: {why} (set TIKITAKA_GRSIM to the path of grsim.sh to run this test)");
-}
-
-/// Stops the grSim this test started, also when an assertion fails.
-struct Running {
-    script: PathBuf,
-    home: PathBuf,
-}
-
-impl Drop for Running {
-    fn drop(&mut self) {
-        let _ = Command::new(&self.script)
-            .arg("stop")
-            .env("GRSIM_HOME", &self.home)
-            .output();
-    }
-}
-
 #[test]
 fn our_team_scores_against_idle_robots_in_grsim_without_a_foul() {
-    let Some(script) = grsim_script() else {
-        skip("no grSim found (TIKITAKA_GRSIM unset, no ../shared/tools/grsim)");
+    let Some(_grsim) = GrSim::start("match") else {
         return;
-    };
-    let home = std::env::temp_dir().join(format!("tikitaka-grsim-test-{}", std::process::id()));
-    let start = Command::new(&script)
-        .arg("start")
-        .env("GRSIM_HOME", &home)
-        .output()
-        .expect("run grsim.sh start");
-    if !start.status.success() {
-        skip(&format!(
-            "grsim.sh start failed: {}",
-            String::from_utf8_lossy(&start.stderr).trim()
-        ));
-        return;
-    }
-    let _grsim = Running {
-        script: script.clone(),
-        home,
     };
     // grSim runs in real time with its own physics noise: a second try is allowed, and both
     // are printed, so a team that fouls or fails to score every time still fails.

@@ -19,6 +19,7 @@ pub mod log;
 pub mod match_;
 pub mod model;
 pub mod netmatch;
+pub mod probe;
 pub mod referee;
 pub mod sim;
 pub mod soak;

@@ -166,9 +166,11 @@ impl SimWorld {
         std::mem::take(&mut self.events)
     }
 
+    /// Puts the ball down at `pos` moving at `vel`: it slides first, as a kicked ball does (so
+    /// does grSim's, put down by a replacement packet with a velocity).
     pub fn teleport_ball(&mut self, pos: Vec2, vel: Vec2) {
         self.ball = SimBall::at_rest(pos);
-        self.ball.set_rolling(vel);
+        self.ball.set_sliding(vel, &self.ball_params);
         self.dribbling = None;
     }
 

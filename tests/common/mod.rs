@@ -40,3 +40,68 @@ pub fn json(out: &std::process::Output) -> serde_json::Value {
         )
     })
 }
+
+/// grSim's start script: `TIKITAKA_GRSIM` (the path of `grsim.sh`), else
+/// `../shared/tools/grsim/grsim.sh` beside the checkout.
+#[allow(dead_code)]
+pub fn grsim_script() -> Option<std::path::PathBuf> {
+    if let Some(p) = std::env::var_os("TIKITAKA_GRSIM") {
+        return Some(std::path::PathBuf::from(p));
+    }
+    let beside =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/grsim/grsim.sh");
+    beside.exists().then_some(beside)
+}
+
+/// Skips (with one line saying why), or fails where grSim is required
+/// (`TIKITAKA_REQUIRE_GRSIM=1`, CI).
+#[allow(dead_code)]
+pub fn skip_without_grsim(why: &str) {
+    if std::env::var("TIKITAKA_REQUIRE_GRSIM").is_ok_and(|v| v == "1") {
+        panic!("TIKITAKA_REQUIRE_GRSIM=1 but {why}");
+    }
+    eprintln!("skipped: {why} (set TIKITAKA_GRSIM to the path of grsim.sh to run this test)");
+}
+
+/// A grSim this test started; stopped when dropped, also when an assertion fails.
+#[allow(dead_code)]
+pub struct GrSim {
+    script: std::path::PathBuf,
+    home: std::path::PathBuf,
+}
+
+#[allow(dead_code)]
+impl GrSim {
+    /// Starts grSim, or says why not (see [`skip_without_grsim`]) and returns `None`. grSim
+    /// binds fixed ports (one per machine): one already running makes the start fail.
+    pub fn start(name: &str) -> Option<Self> {
+        let Some(script) = grsim_script() else {
+            skip_without_grsim("no grSim found (TIKITAKA_GRSIM unset, no ../shared/tools/grsim)");
+            return None;
+        };
+        let home =
+            std::env::temp_dir().join(format!("tikitaka-grsim-{name}-{}", std::process::id()));
+        let start = std::process::Command::new(&script)
+            .arg("start")
+            .env("GRSIM_HOME", &home)
+            .output()
+            .expect("run grsim.sh start");
+        if !start.status.success() {
+            skip_without_grsim(&format!(
+                "grsim.sh start failed: {}",
+                String::from_utf8_lossy(&start.stderr).trim()
+            ));
+            return None;
+        }
+        Some(Self { script, home })
+    }
+}
+
+impl Drop for GrSim {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new(&self.script)
+            .arg("stop")
+            .env("GRSIM_HOME", &self.home)
+            .output();
+    }
+}

@@ -1,0 +1,578 @@
+//! `tikitaka probe`: measures a grSim-compatible simulator over the network, the way
+//! protocols.md's grSim table was measured, so that grSim and our own `tikitaka sim` can be held
+//! against each other with one tool.
+//!
+//! It speaks only what every such simulator speaks: SSL-Vision on `network.vision_*` (tracked
+//! by our own tracker) and grSim's legacy packets on `network.simulator_host:grsim_command_port`
+//! (replacement to put the ball and robots down, robot commands). It parks every robot by the
+//! touch lines, then:
+//! - puts the ball down moving at 1, 2, 4 and 6 m/s along the field's diagonal and reports
+//!   where and when it stops, the roll deceleration fitted to the end of the roll and the slide
+//!   (deceleration, switch speed) that make up the rest of that distance and time;
+//! - drives blue robot 0 forward at 1 and 6 m/s: its plateau speed and acceleration;
+//! - kicks flat at 3 and 6 m/s (commanded, as sent to the simulator): the ball's speed 0.1 s
+//!   after it leaves;
+//! - chips 3 m/s along, 3 m/s up: where and when the ball comes to rest.
+//!
+//! A probe takes about a minute of wall time. Nothing else may play meanwhile.
+
+use crate::config::{Config, TeamColor};
+use crate::geometry::Vec2;
+use crate::io::decode::{Counters, decode_vision};
+use crate::io::multicast::{Endpoint, receiver_std};
+use crate::proto::{
+    GrSimBallReplacement, GrSimCommands, GrSimPacket, GrSimReplacement, GrSimRobotCommand,
+    GrSimRobotReplacement,
+};
+use crate::world::tracker::Tracker;
+use crate::world::{Frame, World};
+use anyhow::Context;
+use prost::Message;
+use std::net::{SocketAddr, UdpSocket};
+use std::time::{Duration, Instant};
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct ProbeArgs {
+    /// Print the result as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// grSim's ball table (protocols.md, "How grSim behaves"): start speed (m/s), stops after (m),
+/// stops after (s).
+pub const GRSIM_BALL: [(f32, f32, f32); 4] = [
+    (1.0, 0.372, 0.98),
+    (2.0, 1.471, 2.00),
+    (4.0, 5.873, 4.03),
+    (6.0, 13.213, 6.07),
+];
+
+/// A ball put down moving.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BallProbe {
+    pub speed: f32,
+    pub stop_distance: f32,
+    pub stop_time: f32,
+    /// Fitted to the last part of the roll (m/s²).
+    pub roll_deceleration: f32,
+    /// The two-phase slide that, with that roll, gives the stop distance and time.
+    pub slide_deceleration: f32,
+    pub switch_fraction: f32,
+    /// Stop distance against grSim's table (%).
+    pub distance_vs_grsim_percent: f32,
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RobotProbe {
+    pub command: f32,
+    pub plateau: f32,
+    pub acceleration: f32,
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct KickProbe {
+    pub command: f32,
+    pub speed_after_0_1_s: f32,
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ChipProbe {
+    pub command_along: f32,
+    pub command_up: f32,
+    pub rest_distance: f32,
+    pub rest_time: f32,
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ProbeReport {
+    pub ball: Vec<BallProbe>,
+    pub robot: Vec<RobotProbe>,
+    pub kick: Vec<KickProbe>,
+    pub chip: Option<ChipProbe>,
+    pub vision_frames: u64,
+    pub bad_datagrams: u64,
+}
+
+/// Without a vision frame for this long the probe gives up.
+const NO_VISION: Duration = Duration::from_secs(10);
+
+/// Vision in, legacy packets out, and our tracker in between.
+struct Link {
+    vision: UdpSocket,
+    vision_ep: Endpoint,
+    out: UdpSocket,
+    sim: SocketAddr,
+    tracker: Tracker,
+    frame: Frame,
+    counters: Counters,
+    frames: u64,
+    buf: Vec<u8>,
+    last_frame: Instant,
+    /// Every ball detection (the most confident one of each camera frame): the camera's
+    /// capture time (s) and the position (m). Raw, so the fits see the ball and not our filter.
+    raw_ball: Vec<(f64, Vec2)>,
+}
+
+impl Link {
+    fn open(config: &Config) -> anyhow::Result<Self> {
+        let n = &config.network;
+        let vision_ep = Endpoint::new(n.vision_group, n.vision_port).on(n.interface);
+        let vision =
+            receiver_std(&vision_ep).with_context(|| format!("vision receiver {vision_ep}"))?;
+        vision.set_nonblocking(true)?;
+        let target = format!("{}:{}", n.simulator_host, n.grsim_command_port);
+        let sim: SocketAddr = std::net::ToSocketAddrs::to_socket_addrs(&target)
+            .with_context(|| format!("network.simulator_host {target}"))?
+            .find(SocketAddr::is_ipv4)
+            .with_context(|| format!("network.simulator_host {target} has no IPv4 address"))?;
+        let bind = if sim.ip().is_loopback() {
+            std::net::Ipv4Addr::LOCALHOST
+        } else {
+            n.interface
+        };
+        let out = UdpSocket::bind((bind, 0)).context("command socket")?;
+        Ok(Self {
+            vision,
+            vision_ep,
+            out,
+            sim,
+            tracker: Tracker::new(config),
+            frame: Frame::new(TeamColor::Blue, false),
+            counters: Counters::default(),
+            frames: 0,
+            buf: vec![0u8; 65536],
+            last_frame: Instant::now(),
+            raw_ball: Vec::new(),
+        })
+    }
+
+    /// Reads everything vision has sent; true when a new detection frame came.
+    fn pump(&mut self) -> anyhow::Result<bool> {
+        let mut fresh = false;
+        loop {
+            match self.vision.recv(&mut self.buf) {
+                Ok(len) => {
+                    if let Some(p) = self.counters.record(decode_vision(&self.buf[..len])) {
+                        let now = crate::live::unix_now();
+                        if let Some(g) = &p.geometry {
+                            self.tracker.push_geometry(g);
+                        }
+                        if let Some(d) = &p.detection {
+                            if let Some(b) = d
+                                .balls
+                                .iter()
+                                .max_by(|a, b| a.confidence.total_cmp(&b.confidence))
+                            {
+                                self.raw_ball
+                                    .push((d.t_capture, Vec2::new(b.x, b.y) / 1000.0));
+                            }
+                            self.tracker.push_detection(d, now);
+                            self.frames += 1;
+                            self.last_frame = Instant::now();
+                            fresh = true;
+                        }
+                    }
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
+                Err(e) => return Err(e).context("vision socket"),
+            }
+        }
+        anyhow::ensure!(
+            self.last_frame.elapsed() < NO_VISION,
+            "no vision on {} for {} s: is the simulator running (grSim: grsim.sh start; ours: \
+             tikitaka sim --no-referee)?",
+            self.vision_ep,
+            NO_VISION.as_secs()
+        );
+        Ok(fresh)
+    }
+
+    fn world(&self) -> World {
+        self.tracker.world(crate::live::unix_now(), &self.frame)
+    }
+
+    fn send(&self, packet: &GrSimPacket) {
+        if let Err(e) = self.out.send_to(&packet.encode_to_vec(), self.sim) {
+            tracing::warn!("packet to {} failed: {e}", self.sim);
+        }
+    }
+
+    /// Runs for `seconds`, sending `command(t)` for blue robot 0 every frame (t from the
+    /// start), and calls `each(t, world)` on every new vision frame.
+    fn run(
+        &mut self,
+        seconds: f64,
+        mut command: impl FnMut(f64) -> Option<GrSimRobotCommand>,
+        mut each: impl FnMut(f64, &World),
+    ) -> anyhow::Result<()> {
+        let start = Instant::now();
+        let period = Duration::from_secs_f64(1.0 / 60.0);
+        let mut next = start;
+        while start.elapsed().as_secs_f64() < seconds {
+            if self.pump()? {
+                let w = self.world();
+                each(start.elapsed().as_secs_f64(), &w);
+            }
+            if Instant::now() >= next {
+                next += period;
+                if let Some(c) = command(start.elapsed().as_secs_f64()) {
+                    self.send(&GrSimPacket {
+                        commands: Some(GrSimCommands {
+                            timestamp: crate::live::unix_now(),
+                            isteamyellow: false,
+                            robot_commands: vec![c],
+                        }),
+                        replacement: None,
+                    });
+                }
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        Ok(())
+    }
+
+    /// Parks every robot by the touch lines, out of the ball's way, and blue 0 at `spot`
+    /// facing +x; the ball at `ball` with `vel`.
+    fn place(&self, config: &Config, spot: Vec2, ball: Vec2, vel: Vec2) {
+        let hl = config.field.length / 2.0;
+        let hw = config.field.width / 2.0;
+        let n = crate::sim::world::robots_per_team(config.field.division);
+        let mut robots = Vec::new();
+        for (team, yellow) in [(0.0f32, false), (1.0, true)] {
+            for id in 0..n {
+                let (x, y) = if !yellow && id == 0 {
+                    (spot.x, spot.y)
+                } else {
+                    // Blue along the upper touch line's left half, yellow the right half.
+                    let k = id as f32 + team * n as f32;
+                    let x = -hl + 0.5 + k * (2.0 * hl - 1.0) / (2.0 * n as f32);
+                    (x, if x < 0.0 { hw - 0.3 } else { -(hw - 0.3) })
+                };
+                robots.push(GrSimRobotReplacement {
+                    x: x as f64,
+                    y: y as f64,
+                    dir: 0.0,
+                    id,
+                    yellowteam: yellow,
+                    turnon: None,
+                });
+            }
+        }
+        self.send(&GrSimPacket {
+            commands: None,
+            replacement: Some(GrSimReplacement {
+                ball: Some(GrSimBallReplacement {
+                    x: Some(ball.x as f64),
+                    y: Some(ball.y as f64),
+                    vx: Some(vel.x as f64),
+                    vy: Some(vel.y as f64),
+                }),
+                robots,
+            }),
+        });
+    }
+}
+
+/// Blue robot 0's command: forward speed in its own frame, kick speeds.
+fn drive(forward: f32, kick_x: f32, kick_z: f32) -> GrSimRobotCommand {
+    GrSimRobotCommand {
+        id: 0,
+        kickspeedx: kick_x,
+        kickspeedz: kick_z,
+        veltangent: forward,
+        velnormal: 0.0,
+        velangular: 0.0,
+        spinner: false,
+        wheelsspeed: false,
+        ..Default::default()
+    }
+}
+
+/// The ball's track from a start: (t, distance from `start`) per frame.
+fn ball_track(track: &[(f64, Vec2)], start: Vec2) -> Vec<(f64, f32)> {
+    track
+        .iter()
+        .map(|&(t, p)| (t, (p - start).norm()))
+        .collect()
+}
+
+/// Where and when a ball that started at t0 came to rest: (distance, time since t0).
+fn rest(track: &[(f64, f32)], t0: f64) -> Option<(f32, f64)> {
+    let &(_, last) = track.last()?;
+    let t_rest = track.iter().find(|&&(_, d)| d >= last - 0.002)?.0;
+    Some((last, t_rest - t0))
+}
+
+/// Fits the two phases to a ball put down at `v0` that came to rest after `distance` m: the
+/// roll as a parabola through the end of the track (least squares over the frames with 1 cm to
+/// 30 % of the distance left), which gives the roll deceleration and the stop time, then the
+/// slide that makes up the rest of the distance and time. Returns (roll, slide, switch
+/// fraction, stop time since `t0`).
+pub fn fit_two_phase(
+    track: &[(f64, f32)],
+    t0: f64,
+    v0: f32,
+    distance: f32,
+) -> Option<(f32, f32, f32, f64)> {
+    let pts: Vec<(f64, f64)> = track
+        .iter()
+        .filter(|&&(_, d)| {
+            let left = distance - d;
+            left > 0.01 && left < 0.3 * distance
+        })
+        .map(|&(t, d)| (t - t0, d as f64))
+        .collect();
+    if pts.len() < 5 {
+        return None;
+    }
+    // d(t) = c0 + c1 t + c2 t²: the normal equations.
+    let mut m = [[0.0f64; 4]; 3];
+    for &(t, d) in &pts {
+        let row = [1.0, t, t * t];
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] += row[i] * row[j];
+            }
+            m[i][3] += row[i] * d;
+        }
+    }
+    for col in 0..3 {
+        let pivot = (col..3).max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))?;
+        m.swap(col, pivot);
+        if m[col][col].abs() < 1e-12 {
+            return None;
+        }
+        for r in 0..3 {
+            if r != col {
+                let f = m[r][col] / m[col][col];
+                for k in col..4 {
+                    m[r][k] -= f * m[col][k];
+                }
+            }
+        }
+    }
+    let (c1, c2) = (m[1][3] / m[1][1], m[2][3] / m[2][2]);
+    if c2 >= 0.0 {
+        return None;
+    }
+    let roll = (-2.0 * c2) as f32;
+    let time = -c1 / (2.0 * c2);
+    let t = time as f32;
+    // D = [v0·T + vs·(T − v0/a_r)] / 2 (slide and roll summed, the slide eliminated with T).
+    let vs = ((2.0 * distance - v0 * t) / (t - v0 / roll)).clamp(0.0, v0);
+    let slide = (v0 - vs) / (t - vs / roll).max(1e-3);
+    Some((roll, slide, vs / v0, time))
+}
+
+/// Runs the whole probe.
+pub fn probe(config: &Config) -> anyhow::Result<ProbeReport> {
+    let mut link = Link::open(config)?;
+    // Wait for a picture.
+    link.run(1.0, |_| None, |_, _| {})?;
+    anyhow::ensure!(
+        link.frames > 0,
+        "no vision frame on {} in 1 s",
+        link.vision_ep
+    );
+    let hl = config.field.length / 2.0;
+    let hw = config.field.width / 2.0;
+    // Blue 0's own slot in the parking row (see `Link::place`).
+    let park = Vec2::new(-hl + 0.5, hw - 0.3);
+
+    let mut ball = Vec::new();
+    let start = Vec2::new(-hl + 0.2, -hw + 0.2);
+    let dir = (Vec2::new(hl - 0.2, hw - 0.2) - start).normalize();
+    for (v0, grsim_distance, _) in GRSIM_BALL {
+        // First at rest on the start, so the tracker has it there when it starts moving.
+        link.place(config, park, start, Vec2::zeros());
+        link.run(0.5, |_| Some(drive(0.0, 0.0, 0.0)), |_, _| {})?;
+        let mark = link.raw_ball.len();
+        link.place(config, park, start, dir * v0);
+        link.run(
+            v0 as f64 * 1.1 + 2.0,
+            |_| Some(drive(0.0, 0.0, 0.0)),
+            |_, _| {},
+        )?;
+        let mut d = ball_track(&link.raw_ball[mark..], start);
+        d.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // The put-down: back from the first frame that shows the ball moving, at its speed.
+        let &(t1, d1) = d
+            .iter()
+            .find(|&&(_, x)| x > 0.002 && x < 0.3)
+            .context("the ball was not seen leaving where it was put")?;
+        let t0 = t1 - (d1 / v0) as f64;
+        let (stop_distance, _) = rest(&d, t0).context("no ball track")?;
+        let (roll, slide, switch, stop_time) = fit_two_phase(&d, t0, v0, stop_distance)
+            .context("too few frames of the ball's roll to fit it")?;
+        ball.push(BallProbe {
+            speed: v0,
+            stop_distance,
+            stop_time: stop_time as f32,
+            roll_deceleration: roll,
+            slide_deceleration: slide,
+            switch_fraction: switch,
+            distance_vs_grsim_percent: 100.0 * (stop_distance / grsim_distance - 1.0),
+        });
+    }
+
+    let mut robot = Vec::new();
+    let robot_start = Vec2::new(-hl + 1.0, -1.5);
+    for v in [1.0f32, 6.0] {
+        link.place(config, robot_start, Vec2::new(0.0, 2.0), Vec2::zeros());
+        link.run(0.5, |_| Some(drive(0.0, 0.0, 0.0)), |_, _| {})?;
+        let on = 2.0;
+        let mut speeds = Vec::new();
+        link.run(
+            on + 1.5,
+            |t| Some(drive(if t < on { v } else { 0.0 }, 0.0, 0.0)),
+            |t, w| {
+                if let Some(r) = w.ours.iter().find(|r| r.id == 0)
+                    && t < on
+                {
+                    speeds.push((t, r.vel.norm()));
+                }
+            },
+        )?;
+        let mut tail: Vec<f32> = speeds
+            .iter()
+            .filter(|&&(t, _)| t > on - 0.4)
+            .map(|&(_, s)| s)
+            .collect();
+        tail.sort_by(f32::total_cmp);
+        let plateau = tail.get(tail.len() / 2).copied().unwrap_or(0.0);
+        let at = |f: f32| {
+            speeds
+                .iter()
+                .find(|&&(_, s)| s >= f * plateau)
+                .map(|&(t, _)| t)
+        };
+        let acceleration = match (at(0.2), at(0.8)) {
+            (Some(a), Some(b)) if b > a => 0.6 * plateau / (b - a) as f32,
+            _ => f32::NAN,
+        };
+        robot.push(RobotProbe {
+            command: v,
+            plateau,
+            acceleration,
+        });
+    }
+
+    // The ball at blue 0's kicker plate (grSim: 0.0805 m out; ours senses it there too).
+    let kicker = Vec2::new(-hl + 1.5, -1.5);
+    let at_plate = kicker + Vec2::new(0.0805 + 0.0215 + 0.002, 0.0);
+    let mut kick = Vec::new();
+    for k in [3.0f32, 6.0] {
+        let track = kick_track(&mut link, config, kicker, at_plate, k, 0.0, 1.0)?;
+        let d = ball_track(&track, at_plate);
+        let t0 = d.iter().find(|&&(_, x)| x > 0.005).map(|&(t, _)| t);
+        let speed = t0.and_then(|t0| {
+            let a = track.iter().find(|&&(t, _)| t >= t0 + 0.1)?;
+            let b = track.iter().find(|&&(t, _)| t >= a.0 + 0.05)?;
+            Some((b.1 - a.1).norm() / (b.0 - a.0) as f32)
+        });
+        kick.push(KickProbe {
+            command: k,
+            speed_after_0_1_s: speed.unwrap_or(0.0),
+        });
+    }
+
+    let track = kick_track(&mut link, config, kicker, at_plate, 3.0, 3.0, 5.0)?;
+    let d = ball_track(&track, at_plate);
+    let chip = d
+        .iter()
+        .find(|&&(_, x)| x > 0.005)
+        .map(|&(t, _)| t)
+        .and_then(|t0| rest(&d, t0))
+        .map(|(rest_distance, t)| ChipProbe {
+            command_along: 3.0,
+            command_up: 3.0,
+            rest_distance,
+            rest_time: t as f32,
+        });
+    Ok(ProbeReport {
+        ball,
+        robot,
+        kick,
+        chip,
+        vision_frames: link.frames,
+        bad_datagrams: link.counters.bad,
+    })
+}
+
+/// Puts blue 0 at `robot` with the ball at `ball`, kicks once and tracks the ball.
+fn kick_track(
+    link: &mut Link,
+    config: &Config,
+    robot: Vec2,
+    ball: Vec2,
+    along: f32,
+    up: f32,
+    seconds: f64,
+) -> anyhow::Result<Vec<(f64, Vec2)>> {
+    link.place(config, robot, ball, Vec2::zeros());
+    link.run(0.6, |_| Some(drive(0.0, 0.0, 0.0)), |_, _| {})?;
+    let mut sent = false;
+    let mut track = Vec::new();
+    link.run(
+        seconds,
+        |_| {
+            let first = !sent;
+            sent = true;
+            Some(if first {
+                drive(0.0, along, up)
+            } else {
+                drive(0.0, 0.0, 0.0)
+            })
+        },
+        |t, w| {
+            if let Some(b) = w.ball {
+                track.push((t, b.pos));
+            }
+        },
+    )?;
+    Ok(track)
+}
+
+pub fn run(args: &ProbeArgs, config: &Config) -> anyhow::Result<()> {
+    let r = probe(config)?;
+    if args.json {
+        println!("{}", serde_json::to_string(&r)?);
+        return Ok(());
+    }
+    println!("ball put down moving (grSim's table beside):");
+    for (b, (_, d, t)) in r.ball.iter().zip(GRSIM_BALL) {
+        println!(
+            "  {:.0} m/s: stops after {:.3} m ({d} m, {:+.1} %) and {:.2} s ({t} s); roll {:.2} m/s², slide {:.1} m/s² to {:.2} of the start speed",
+            b.speed,
+            b.stop_distance,
+            b.distance_vs_grsim_percent,
+            b.stop_time,
+            b.roll_deceleration,
+            b.slide_deceleration,
+            b.switch_fraction
+        );
+    }
+    for p in &r.robot {
+        println!(
+            "robot commanded {:.0} m/s: plateau {:.2} m/s, acceleration {:.2} m/s²",
+            p.command, p.plateau, p.acceleration
+        );
+    }
+    for k in &r.kick {
+        println!(
+            "flat kick commanded {:.0} m/s: ball at {:.2} m/s 0.1 s after",
+            k.command, k.speed_after_0_1_s
+        );
+    }
+    if let Some(c) = &r.chip {
+        println!(
+            "chip {:.0} along / {:.0} up: rests after {:.2} m and {:.2} s",
+            c.command_along, c.command_up, c.rest_distance, c.rest_time
+        );
+    }
+    println!(
+        "{} vision frames, {} bad datagrams",
+        r.vision_frames, r.bad_datagrams
+    );
+    Ok(())
+}
