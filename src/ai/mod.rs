@@ -89,6 +89,12 @@ const GUARD_THEIR_AREA_MARGIN: f32 = 0.09 + 0.03;
 /// turn, so that marking never becomes pushing.
 const MARKER_MIN_GAP: f32 = 0.3;
 
+/// The two defenders stand this far (m) either side of the line from our goal to the ball,
+/// along the defense area's edge: shoulder to shoulder (robot diameter 0.18 m), so a shot
+/// cannot pass between them. At 0.2 they left a 0.22 m gap, and in grSim a 5.9 m/s shot from
+/// beside the area's corner went through it.
+const DEFENDER_OFFSET: f32 = 0.1;
+
 /// Ball speed (m/s) along the planned pass's direction at which the pass counts as kicked
 /// (less for slower passes: 0.6 of the pass's speed).
 const PASS_SEEN_SPEED: f32 = 0.8;
@@ -1113,11 +1119,11 @@ impl Team {
                 let danger = ball.x < 1.0;
                 push(
                     "defender0".into(),
-                    skills::defender_spot(f, ball, 0.25, -0.2),
+                    skills::defender_spot(f, ball, 0.25, -DEFENDER_OFFSET),
                 );
                 push(
                     "defender1".into(),
-                    skills::defender_spot(f, ball, 0.25, 0.2),
+                    skills::defender_spot(f, ball, 0.25, DEFENDER_OFFSET),
                 );
                 if danger {
                     // Mark, between them and the ball, the opponents their sweep says are the
