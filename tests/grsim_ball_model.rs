@@ -7,16 +7,9 @@
 use std::path::PathBuf;
 use tikitaka::config::Config;
 use tikitaka::geometry::Vec2;
+use tikitaka::cli::probe::GRSIM_BALL as GRSIM;
 use tikitaka::physics::StraightBall;
 use tikitaka::sim::world::SimWorld;
-
-/// (start speed m/s, stops after m, stops after s), measured in grSim.
-const GRSIM: [(f32, f32, f32); 4] = [
-    (1.0, 0.372, 0.98),
-    (2.0, 1.471, 2.00),
-    (4.0, 5.873, 4.03),
-    (6.0, 13.213, 6.07),
-];
 
 fn grsim_config() -> Config {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/grsim.toml");

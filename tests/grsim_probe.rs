@@ -2,7 +2,7 @@
 //! profile (`config/grsim.toml`) must answer it like grSim's measured table (protocols.md, "How
 //! grSim behaves") and, where grSim is at hand, like grSim itself: ball stop distances within
 //! 3 % at 1, 2, 4 and 6 m/s and stop times within 3 % from 2 m/s, the robot's plateau within
-//! 3 % and its acceleration to 6 m/s (capped at 5) within 3 %, a 3 m/s flat kick's speed 0.1 s
+//! 3 % and its acceleration to 6 m/s (capped at 5) within 5 %, a 3 m/s flat kick's speed 0.1 s
 //! later within 5 %.
 //!
 //! Each probe takes about 50 s of wall time (it runs in real time). grSim is found as in
@@ -14,14 +14,8 @@ use common::{GrSim, ports_config};
 use serde_json::Value;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
+use tikitaka::cli::probe::GRSIM_BALL;
 
-/// grSim's ball table: start speed (m/s), stops after (m), stops after (s).
-const GRSIM_BALL: [(f64, f64, f64); 4] = [
-    (1.0, 0.372, 0.98),
-    (2.0, 1.471, 2.00),
-    (4.0, 5.873, 4.03),
-    (6.0, 13.213, 6.07),
-];
 
 fn grsim_profile() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/grsim.toml")
@@ -80,6 +74,7 @@ fn our_simulator_answers_the_probe_like_grsims_table() {
     let ball = r["ball"].as_array().expect("ball probes");
     assert_eq!(ball.len(), GRSIM_BALL.len());
     for (b, (v0, distance, time)) in ball.iter().zip(GRSIM_BALL) {
+        let (v0, distance, time) = (v0 as f64, distance as f64, time as f64);
         assert!(
             close(f(b, "stop_distance"), distance, 0.03),
             "{v0} m/s: stops after {} m, grSim {distance} m",
@@ -145,11 +140,12 @@ fn grsim_and_our_simulator_answer_the_probe_alike() {
             close(f(&o, "plateau"), f(&g, "plateau"), 0.03),
             "ours {o}, grSim {g}"
         );
-        // The ramp to 1 m/s lasts a quarter second, too few frames of tracked speed to hold
-        // its slope to 3 % (grSim gave 3.2 and 3.9 m/s² in two runs): the 6 m/s ramp does.
+        // The slope comes from the tracked speed between 20 and 80 % of the plateau: the ramp
+        // to 1 m/s lasts a quarter second, too few frames (grSim gave 3.2 and 3.9 m/s² in two
+        // runs); the ramp to 5 m/s gave 3.83–4.02 in grSim's runs, so 5 %.
         if f(&g, "command") > 2.0 {
             assert!(
-                close(f(&o, "acceleration"), f(&g, "acceleration"), 0.03),
+                close(f(&o, "acceleration"), f(&g, "acceleration"), 0.05),
                 "ours {o}, grSim {g}"
             );
         }

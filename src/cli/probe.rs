@@ -38,8 +38,8 @@ pub struct ProbeArgs {
     pub json: bool,
 }
 
-/// grSim's ball table (protocols.md, "How grSim behaves"): start speed (m/s), stops after (m),
-/// stops after (s).
+/// grSim's ball table (protocols.md, "How grSim behaves": a ball put down moving with grSim's
+/// legacy replacement, noise off): start speed (m/s), stops after (m), stops after (s).
 pub const GRSIM_BALL: [(f32, f32, f32); 4] = [
     (1.0, 0.372, 0.98),
     (2.0, 1.471, 2.00),
