@@ -5,9 +5,9 @@
 //! as grSim's does).
 
 use std::path::PathBuf;
+use tikitaka::cli::probe::GRSIM_BALL as GRSIM;
 use tikitaka::config::Config;
 use tikitaka::geometry::Vec2;
-use tikitaka::cli::probe::GRSIM_BALL as GRSIM;
 use tikitaka::physics::StraightBall;
 use tikitaka::sim::world::SimWorld;
 

@@ -16,7 +16,6 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use tikitaka::cli::probe::GRSIM_BALL;
 
-
 fn grsim_profile() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/grsim.toml")
 }
