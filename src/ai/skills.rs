@@ -111,9 +111,9 @@ pub fn kick_ball(
     let lateral = (rel - dir * along).norm();
     let heading_err = wrap(face - robot.orientation).abs();
     let touch = ctx.touch_distance();
-    // Kick only when the ball will touch the kicker as the command arrives: grSim kicks only
-    // then (gap under ~1 cm), and a kick sent early is lost while the robot runs on into the
-    // ball and bumps it away.
+    // Kick only when the ball will touch the kicker as the command arrives (within `KICK_GAP`
+    // a frame from now): grSim kicks only then, and a kick sent early is lost while the robot
+    // runs on into the ball and bumps it away.
     let gap = -along - touch;
     let closing = (robot.vel - ball.vel).dot(&dir).max(0.0);
     let kick_lands = gap <= 0.025 && gap - closing * ctx.period <= KICK_GAP;
