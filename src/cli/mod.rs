@@ -22,6 +22,7 @@ pub mod netmatch;
 pub mod probe;
 pub mod referee;
 pub mod sim;
+pub mod simlink;
 pub mod soak;
 pub mod sweep;
 pub mod track;

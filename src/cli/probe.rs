@@ -16,16 +16,14 @@
 //!
 //! A probe takes about a minute of wall time. Nothing else may play meanwhile.
 
-use crate::config::{Config, TeamColor};
+use super::simlink::{VisionIn, grsim_command_socket};
+use crate::config::Config;
 use crate::geometry::Vec2;
-use crate::io::decode::{Counters, decode_vision};
-use crate::io::multicast::{Endpoint, receiver_std};
 use crate::proto::{
     GrSimBallReplacement, GrSimCommands, GrSimPacket, GrSimReplacement, GrSimRobotCommand,
     GrSimRobotReplacement,
 };
-use crate::world::tracker::Tracker;
-use crate::world::{Frame, World};
+use crate::world::World;
 use anyhow::Context;
 use prost::Message;
 use std::net::{SocketAddr, UdpSocket};
@@ -98,16 +96,10 @@ const NO_VISION: Duration = Duration::from_secs(10);
 
 /// Vision in, legacy packets out, and our tracker in between.
 struct Link {
-    vision: UdpSocket,
-    vision_ep: Endpoint,
+    vision: VisionIn,
     out: UdpSocket,
     sim: SocketAddr,
-    tracker: Tracker,
-    frame: Frame,
-    counters: Counters,
-    frames: u64,
-    buf: Vec<u8>,
-    last_frame: Instant,
+    started: Instant,
     /// Every ball detection (the most confident one of each camera frame): the camera's
     /// capture time (s) and the position (m). Raw, so the fits see the ball and not our filter.
     raw_ball: Vec<(f64, Vec2)>,
@@ -115,80 +107,37 @@ struct Link {
 
 impl Link {
     fn open(config: &Config) -> anyhow::Result<Self> {
-        let n = &config.network;
-        let vision_ep = Endpoint::new(n.vision_group, n.vision_port).on(n.interface);
-        let vision =
-            receiver_std(&vision_ep).with_context(|| format!("vision receiver {vision_ep}"))?;
-        vision.set_nonblocking(true)?;
-        let target = format!("{}:{}", n.simulator_host, n.grsim_command_port);
-        let sim: SocketAddr = std::net::ToSocketAddrs::to_socket_addrs(&target)
-            .with_context(|| format!("network.simulator_host {target}"))?
-            .find(SocketAddr::is_ipv4)
-            .with_context(|| format!("network.simulator_host {target} has no IPv4 address"))?;
-        let bind = if sim.ip().is_loopback() {
-            std::net::Ipv4Addr::LOCALHOST
-        } else {
-            n.interface
-        };
-        let out = UdpSocket::bind((bind, 0)).context("command socket")?;
+        let (out, sim) = grsim_command_socket(config)?;
         Ok(Self {
-            vision,
-            vision_ep,
+            vision: VisionIn::open(config)?,
             out,
             sim,
-            tracker: Tracker::new(config),
-            frame: Frame::new(TeamColor::Blue, false),
-            counters: Counters::default(),
-            frames: 0,
-            buf: vec![0u8; 65536],
-            last_frame: Instant::now(),
+            started: Instant::now(),
             raw_ball: Vec::new(),
         })
     }
 
     /// Reads everything vision has sent; true when a new detection frame came.
     fn pump(&mut self) -> anyhow::Result<bool> {
-        let mut fresh = false;
-        loop {
-            match self.vision.recv(&mut self.buf) {
-                Ok(len) => {
-                    if let Some(p) = self.counters.record(decode_vision(&self.buf[..len])) {
-                        let now = crate::live::unix_now();
-                        if let Some(g) = &p.geometry {
-                            self.tracker.push_geometry(g);
-                        }
-                        if let Some(d) = &p.detection {
-                            if let Some(b) = d
-                                .balls
-                                .iter()
-                                .max_by(|a, b| a.confidence.total_cmp(&b.confidence))
-                            {
-                                self.raw_ball
-                                    .push((d.t_capture, Vec2::new(b.x, b.y) / 1000.0));
-                            }
-                            self.tracker.push_detection(d, now);
-                            self.frames += 1;
-                            self.last_frame = Instant::now();
-                            fresh = true;
-                        }
-                    }
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
-                Err(e) => return Err(e).context("vision socket"),
+        let raw = &mut self.raw_ball;
+        let fresh = self.vision.pump(|d| {
+            if let Some(b) = d
+                .balls
+                .iter()
+                .max_by(|a, b| a.confidence.total_cmp(&b.confidence))
+            {
+                raw.push((d.t_capture, Vec2::new(b.x, b.y) / 1000.0));
             }
-        }
+        })?;
+        let since = self.vision.last_frame.unwrap_or(self.started).elapsed();
         anyhow::ensure!(
-            self.last_frame.elapsed() < NO_VISION,
+            since < NO_VISION,
             "no vision on {} for {} s: is the simulator running (grSim: grsim.sh start; ours: \
              tikitaka sim --no-referee)?",
-            self.vision_ep,
+            self.vision.endpoint,
             NO_VISION.as_secs()
         );
         Ok(fresh)
-    }
-
-    fn world(&self) -> World {
-        self.tracker.world(crate::live::unix_now(), &self.frame)
     }
 
     fn send(&self, packet: &GrSimPacket) {
@@ -210,7 +159,7 @@ impl Link {
         let mut next = start;
         while start.elapsed().as_secs_f64() < seconds {
             if self.pump()? {
-                let w = self.world();
+                let w = self.vision.world();
                 each(start.elapsed().as_secs_f64(), &w);
             }
             if Instant::now() >= next {
@@ -370,9 +319,9 @@ pub fn probe(config: &Config) -> anyhow::Result<ProbeReport> {
     // Wait for a picture.
     link.run(1.0, |_| None, |_, _| {})?;
     anyhow::ensure!(
-        link.frames > 0,
+        link.vision.frames > 0,
         "no vision frame on {} in 1 s",
-        link.vision_ep
+        link.vision.endpoint
     );
     let hl = config.field.length / 2.0;
     let hw = config.field.width / 2.0;
@@ -494,8 +443,8 @@ pub fn probe(config: &Config) -> anyhow::Result<ProbeReport> {
         robot,
         kick,
         chip,
-        vision_frames: link.frames,
-        bad_datagrams: link.counters.bad,
+        vision_frames: link.vision.frames,
+        bad_datagrams: link.vision.counters.bad,
     })
 }
 

@@ -14,14 +14,12 @@
 //! Touches are seen, not simulated: a robot whose centre comes within its radius, the ball's
 //! and [`CONTACT_MARGIN`] of the ball touches it.
 
+use super::simlink::{VisionIn, grsim_command_socket};
 use crate::config::{Config, TeamColor};
-use crate::io::decode::{Counters, decode_vision};
-use crate::io::multicast::{Endpoint, receiver_std, sender_std};
+use crate::io::multicast::{Endpoint, sender_std};
 use crate::proto::{GrSimBallReplacement, GrSimPacket, GrSimReplacement, GrSimRobotReplacement};
 use crate::sim::referee::{FoulKind, GameController, RefAction, RefEvent, RefEventKind};
 use crate::sim::world::{SimRobot, SimWorld, WorldEvent, robots_per_team};
-use crate::world::Frame;
-use crate::world::tracker::Tracker;
 use anyhow::Context;
 use prost::Message;
 use std::collections::{BTreeMap, BTreeSet};
@@ -219,26 +217,11 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
     let mut config = config.clone();
     config.sim.referee.half_seconds = (args.seconds / 2.0) as f32;
     let n = &config.network;
-    let vision_ep = Endpoint::new(n.vision_group, n.vision_port).on(n.interface);
     let referee_ep = Endpoint::new(n.referee_group, n.referee_port).on(n.interface);
-    let vision =
-        receiver_std(&vision_ep).with_context(|| format!("vision receiver {vision_ep}"))?;
-    vision.set_nonblocking(true)?;
+    let mut vision = VisionIn::open(&config)?;
     let out = sender_std(&referee_ep, 1).with_context(|| format!("referee sender {referee_ep}"))?;
-    let sim_target = format!("{}:{}", n.simulator_host, n.grsim_command_port);
-    let sim_addr: std::net::SocketAddr = std::net::ToSocketAddrs::to_socket_addrs(&sim_target)
-        .with_context(|| format!("network.simulator_host {sim_target}"))?
-        .next()
-        .with_context(|| format!("network.simulator_host {sim_target} resolves to nothing"))?;
-    let bind_ip = if sim_addr.ip().is_loopback() {
-        std::net::Ipv4Addr::LOCALHOST
-    } else {
-        n.interface
-    };
-    let replace = std::net::UdpSocket::bind((bind_ip, 0)).context("replacement socket")?;
+    let (replace, sim_addr) = grsim_command_socket(&config)?;
 
-    let mut tracker = Tracker::new(&config);
-    let frame = Frame::new(TeamColor::Blue, false);
     let sim_world = SimWorld::new(&config, config.sim.seed);
     let ball_radius = config.sim.ball_radius;
     let robots = robots_per_team(config.sim.division) as usize;
@@ -261,42 +244,23 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
     let period = Duration::from_secs_f64(1.0 / 60.0);
     let mut next_tick = Instant::now();
     let mut last_sent: Option<(Instant, u32)> = None;
-    let (mut commands_sent, mut placements, mut frames) = (0u64, 0u64, 0u64);
-    let mut counters = Counters::default();
-    let mut buf = vec![0u8; 65536];
-    let mut saw_vision = false;
+    let (mut commands_sent, mut placements) = (0u64, 0u64);
     let mut logged = 0;
     while !gc.is_over() && started.elapsed().as_secs_f64() < limit {
         anyhow::ensure!(
-            saw_vision || started.elapsed() < NO_VISION_TIMEOUT,
-            "no vision on {vision_ep} for {} s: is the simulator running (grSim: its \
+            vision.frames > 0 || started.elapsed() < NO_VISION_TIMEOUT,
+            "no vision on {} for {} s: is the simulator running (grSim: its \
              grsim.sh start; ours: tikitaka sim --no-referee)?",
+            vision.endpoint,
             NO_VISION_TIMEOUT.as_secs()
         );
         // Everything vision sent since the last tick.
-        loop {
-            match vision.recv(&mut buf) {
-                Ok(len) => {
-                    if let Some(p) = counters.record(decode_vision(&buf[..len])) {
-                        let now = crate::live::unix_now();
-                        if let Some(g) = &p.geometry {
-                            tracker.push_geometry(g);
-                        }
-                        if let Some(d) = &p.detection {
-                            tracker.push_detection(d, now);
-                            frames += 1;
-                            saw_vision = true;
-                        }
-                    }
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
-                Err(e) => return Err(e).context("vision socket"),
-            }
-        }
+        vision.pump(|_| {})?;
+        let saw_vision = vision.frames > 0;
         let time = started.elapsed().as_secs_f64();
         // The clock runs only with a picture: without vision the game waits (HALT is sent).
         if saw_vision {
-            let tracked = tracker.world(crate::live::unix_now(), &frame);
+            let tracked = vision.world();
             let events = mirror.update(&tracked, time, ball_radius);
             let actions = gc.update(&mirror.world, &events);
             for e in &gc.events[logged..] {
@@ -372,8 +336,8 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
         commands_sent,
         referee_events: gc.events.len(),
         placements,
-        vision_frames: frames,
-        bad_datagrams: counters.bad,
+        vision_frames: vision.frames,
+        bad_datagrams: vision.counters.bad,
         wall_seconds: started.elapsed().as_secs_f64(),
         ended: gc.is_over(),
     })

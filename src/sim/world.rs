@@ -205,6 +205,7 @@ impl SimWorld {
         self.move_robots(dt);
         self.robot_contacts();
         self.kick_and_dribble();
+        // A kick request lives one step, fired or not (see `RobotInput::kick`).
         for r in &mut self.robots {
             r.input.kick = None;
         }
@@ -288,7 +289,6 @@ impl SimWorld {
             }
             let r = self.robots[i];
             if let Some(kick) = r.input.kick {
-                self.robots[i].input.kick = None;
                 self.kick(i, kick);
                 self.dribbling = None;
                 return;
