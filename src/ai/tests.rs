@@ -1,7 +1,7 @@
 //! Team-level unit tests on hand-built worlds (whole-match tests run in the simulator).
 
 use super::*;
-use crate::world::Robot;
+use crate::world::{Ball, Robot};
 
 fn world_with_ball(ball: Vec2) -> World {
     let mut w = World::empty(Field::default());
