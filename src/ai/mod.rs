@@ -3,6 +3,11 @@
 //! `Team::tick(&World, &Situation) -> Commands` is a plain function of its inputs and the
 //! team's own memory (roles last frame, the pass in flight, who may not touch the ball): the
 //! live loop, the embedded simulator, the trainer and the tests all drive the same code.
+//!
+//! This file holds the team's memory and the tick that orders the decisions; each decision
+//! has its own file: `leader` (who plays the ball and what it does with it), `positions`
+//! (the spots of the field players), `goalie`, `placement` (ball placement) and `rules`
+//! (obstacles, the rule guard, and what a stoppage asks of every robot).
 
 pub mod attack;
 pub mod context;
