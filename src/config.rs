@@ -68,7 +68,7 @@ pub enum SideChoice {
 pub struct TeamConfig {
     pub color: TeamColor,
     pub side: SideChoice,
-    /// The AI `run` plays: "ai" (ours) or a sparring team ("baseline", "press", "idle").
+    /// The AI `run` plays: "ai" (ours) or a sparring team ("baseline", "press", "zone", "idle").
     pub ai: String,
 }
 

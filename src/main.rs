@@ -32,7 +32,7 @@ enum Command {
         #[arg(long)]
         color: Option<tikitaka::config::TeamColor>,
         /// The AI to play, overriding `team.ai`: "ai" (ours), or a sparring team to practise
-        /// against ("baseline", "press", "idle").
+        /// against ("baseline", "press", "zone", "idle").
         #[arg(long)]
         ai: Option<String>,
         /// Interface to join vision and referee on [config: network.interface, default

@@ -163,3 +163,46 @@ fn press_is_deterministic_and_plays_a_whole_match() {
         assert!(!g.touches.is_empty(), "a goal without touches: {g:?}");
     }
 }
+
+/// The `zone` sparring team: a whole match against the baseline ends, is deterministic, and
+/// zone plays by the rules (few fouls), passes (its counter-attacks) and shoots.
+#[test]
+fn zone_is_deterministic_and_plays_a_whole_match() {
+    let play = |seed: u64| {
+        let c = config(60.0);
+        let blue = team::create("zone", TeamColor::Blue, &c).unwrap();
+        let yellow = team::create("baseline", TeamColor::Yellow, &c).unwrap();
+        let mut runner: MatchRunner<Vec<u8>> = MatchRunner::new(&c, seed, blue, yellow);
+        let r = runner.run(400.0, false).unwrap();
+        assert!(runner.gc.is_over(), "the match ended");
+        r
+    };
+    let a = play(7);
+    let b = play(7);
+    assert_eq!(
+        (a.blue.goals, a.yellow.goals, a.blue.shots, a.referee_events),
+        (b.blue.goals, b.yellow.goals, b.blue.shots, b.referee_events),
+        "same seed, same match"
+    );
+    assert_eq!(a.blue_ai, "zone");
+    assert!(
+        a.blue.shots >= 3,
+        "zone shot {} times in 120 s",
+        a.blue.shots
+    );
+    assert!(
+        a.blue.fouls <= 3,
+        "zone fouled {} times: {:?}",
+        a.blue.fouls,
+        a.blue.fouls_by_kind
+    );
+    assert!(
+        a.blue.passes.attempted >= 5,
+        "zone passed {} times in 120 s",
+        a.blue.passes.attempted
+    );
+    // Goals carry who touched the ball before them.
+    for g in &a.goals {
+        assert!(!g.touches.is_empty(), "a goal without touches: {g:?}");
+    }
+}

@@ -18,8 +18,8 @@ pub struct LadderArgs {
     /// Playing time of each match (simulated seconds, two halves).
     #[arg(long, default_value_t = 300.0)]
     pub seconds: f64,
-    /// The opponents, comma-separated (sparring teams: baseline, press; or ai for a mirror).
-    #[arg(long, value_delimiter = ',', default_value = "baseline,press")]
+    /// The opponents, comma-separated (sparring teams: baseline, press, zone; or ai for a mirror).
+    #[arg(long, value_delimiter = ',', default_value = "baseline,press,zone")]
     pub opponents: Vec<String>,
     /// Our team (blue).
     #[arg(long, default_value = "ai")]

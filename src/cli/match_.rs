@@ -20,10 +20,10 @@ pub struct MatchArgs {
     /// Play at wall-clock speed instead of as fast as possible.
     #[arg(long)]
     pub realtime: bool,
-    /// Blue team AI: "ai" (ours), "baseline" or "press" (sparring teams), "idle" (no commands).
+    /// Blue team AI: "ai" (ours), "baseline", "press" or "zone" (sparring teams), "idle" (no commands).
     #[arg(long, default_value = "ai")]
     pub blue: String,
-    /// Yellow team AI: "ai" (ours), "baseline" or "press" (sparring teams), "idle" (no commands).
+    /// Yellow team AI: "ai" (ours), "baseline", "press" or "zone" (sparring teams), "idle" (no commands).
     #[arg(long, default_value = "baseline")]
     pub yellow: String,
     /// Record vision and referee messages into an SSL log file (.gz compresses it).

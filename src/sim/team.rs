@@ -33,10 +33,11 @@ pub fn create(name: &str, color: TeamColor, config: &Config) -> Result<Box<dyn T
         "press" => Ok(Box::new(super::opponents::press::PressAi::new(
             color, config,
         ))),
+        "zone" => Ok(Box::new(super::opponents::zone::ZoneAi::new(color, config))),
         "idle" => Ok(Box::new(super::opponents::idle::IdleAi)),
         "ai" => Ok(ai_team(color, config)),
         other => Err(format!(
-            "unknown team AI `{other}` (known: ai, baseline, press, idle)"
+            "unknown team AI `{other}` (known: ai, baseline, press, zone, idle)"
         )),
     }
 }

@@ -10,11 +10,12 @@
 //! - three form a wall where the line from their goal to the ball meets their defense area;
 //! - the rest mark the opponents nearest their goal, man to man, on the ball side of each.
 
-use crate::ai::motion::{MoveLimits, Obstacle};
+use super::{move_limits, obstacles, off_ball, take_nearest};
+use crate::ai::motion::Obstacle;
 use crate::ai::skills::{self, SkillContext, angle_of};
 use crate::command::{Commands, Kick, RobotCommand};
 use crate::config::{Config, KickMode, TeamColor};
-use crate::geometry::{Field, Vec2};
+use crate::geometry::Vec2;
 use crate::proto::Referee;
 use crate::sim::baseline::{BaselineAi, Mode, out_of_defense_areas};
 use crate::sim::team::TeamAi;
@@ -61,13 +62,8 @@ impl TeamAi for PressAi {
         };
         let field = world.field;
         let config = &self.config;
-        let period = 1.0 / config.radio.rate_hz as f32;
-        let limits = MoveLimits {
-            vel_max: config.robot.vel_max,
-            acc_max: config.robot.acc_max,
-            clearance: config.robot.radius + 0.03,
-            period,
-        };
+        let limits = move_limits(config);
+        let period = limits.period;
         let ctx = SkillContext {
             config,
             field: &field,
@@ -167,22 +163,6 @@ impl TeamAi for PressAi {
     }
 }
 
-/// A robot off the ball: to `spot`, facing the ball, round the other robots and out of the
-/// defense areas.
-fn off_ball(ctx: &SkillContext, world: &World, r: &Robot, spot: Vec2, ball: Vec2) -> RobotCommand {
-    let obs = obstacles(world, r.id, &world.field, ctx, true);
-    skills::go_to(ctx, r, spot, angle_of(ball - r.pos), &obs, &ctx.limits)
-}
-
-/// Takes the robot of `rest` nearest `p` out of it.
-fn take_nearest<'a>(rest: &mut Vec<&'a Robot>, p: Vec2) -> Option<&'a Robot> {
-    let (i, _) = rest
-        .iter()
-        .enumerate()
-        .min_by(|a, b| (a.1.pos - p).norm().total_cmp(&(b.1.pos - p).norm()))?;
-    Some(rest.remove(i))
-}
-
 /// The ball holder: shoot from range, clear long under pressure, else pass forward.
 fn play_ball(
     ctx: &SkillContext,
@@ -244,43 +224,4 @@ fn play_ball(
         }
     };
     skills::kick_ball(ctx, r, ball, dir, Some(kick), true, obs, &ctx.limits)
-}
-
-/// Both defense areas (rules: no field robot inside) and, for robots off the ball, the other
-/// robots.
-fn obstacles(
-    world: &World,
-    id: u32,
-    field: &Field,
-    ctx: &SkillContext,
-    robots: bool,
-) -> Vec<Obstacle> {
-    let m = ctx.limits.clearance;
-    let hl = field.half_length;
-    let hw = field.defense_width / 2.0;
-    let mut obs = vec![
-        Obstacle::Rect {
-            min: Vec2::new(-hl - 1.0, -hw - m),
-            max: Vec2::new(-hl + field.defense_depth + m, hw + m),
-        },
-        Obstacle::Rect {
-            min: Vec2::new(hl - field.defense_depth - m, -hw - m),
-            max: Vec2::new(hl + 1.0, hw + m),
-        },
-    ];
-    if robots {
-        let r = 2.0 * ctx.config.robot.radius;
-        obs.extend(
-            world
-                .ours
-                .iter()
-                .filter(|o| o.id != id)
-                .chain(world.theirs.iter())
-                .map(|o| Obstacle::Circle {
-                    center: o.pos,
-                    radius: r,
-                }),
-        );
-    }
-    obs
 }
