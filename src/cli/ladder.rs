@@ -46,6 +46,10 @@ pub struct Rung {
     pub goals_for: u64,
     pub goals_against: u64,
     pub shots: [u64; 2],
+    /// Shots between the posts, and of all shots those the keeper / a field robot stopped.
+    pub shots_on_target: [u64; 2],
+    pub shots_saved: [u64; 2],
+    pub shots_blocked: [u64; 2],
     pub passes_completed: [u64; 2],
     pub passes_attempted: [u64; 2],
     /// Balls we lost to them in our own, the middle and their third.
@@ -73,6 +77,9 @@ impl Rung {
         self.goals_against += them.goals as u64;
         for (i, t) in [us, them].into_iter().enumerate() {
             self.shots[i] += t.shots as u64;
+            self.shots_on_target[i] += t.shots_on_target as u64;
+            self.shots_saved[i] += t.shots_saved as u64;
+            self.shots_blocked[i] += t.shots_blocked as u64;
             self.passes_completed[i] += t.passes.completed as u64;
             self.passes_attempted[i] += t.passes.attempted as u64;
             self.balls_out[i] += t.balls_out as u64;
@@ -187,6 +194,15 @@ pub fn run(a: &LadderArgs, config: &Config) -> anyhow::Result<()> {
             pm(g.passes_attempted[1]),
             pm(g.balls_out[0]),
             pm(g.balls_out[1])
+        );
+        println!(
+            "  shots on target {:.1} : {:.1}, saved by the keeper {:.1} : {:.1}, blocked by a field robot {:.1} : {:.1}",
+            pm(g.shots_on_target[0]),
+            pm(g.shots_on_target[1]),
+            pm(g.shots_saved[0]),
+            pm(g.shots_saved[1]),
+            pm(g.shots_blocked[0]),
+            pm(g.shots_blocked[1])
         );
         println!(
             "  balls we lost a match: {:.1} in our third, {:.1} in the middle, {:.1} in theirs; ball in our half {:.0} %, possession {:.0} %",

@@ -153,6 +153,9 @@ pub fn json(r: &MatchReport) -> serde_json::Value {
     serde_json::json!({
         "score": { "blue": r.blue.goals, "yellow": r.yellow.goals },
         "shots": { "blue": r.blue.shots, "yellow": r.yellow.shots },
+        "shots_on_target": { "blue": r.blue.shots_on_target, "yellow": r.yellow.shots_on_target },
+        "shots_saved": { "blue": r.blue.shots_saved, "yellow": r.yellow.shots_saved },
+        "shots_blocked": { "blue": r.blue.shots_blocked, "yellow": r.yellow.shots_blocked },
         "passes": { "blue": r.blue.passes, "yellow": r.yellow.passes },
         "possession": { "blue": share(&r.blue), "yellow": share(&r.yellow) },
         "balls_lost": {
@@ -214,8 +217,11 @@ fn text(r: &MatchReport) -> String {
             .map(|(k, n)| format!("{k} {n}"))
             .collect();
         s += &format!(
-            "{name:>6}: shots {}, passes {} completed / {} intercepted or lost, possession {:.0} %, fouls {}{}\n",
+            "{name:>6}: shots {} ({} on target, {} saved, {} blocked), passes {} completed / {} intercepted or lost, possession {:.0} %, fouls {}{}\n",
             t.shots,
+            t.shots_on_target,
+            t.shots_saved,
+            t.shots_blocked,
             t.passes.completed,
             t.passes.attempted.saturating_sub(t.passes.completed),
             100.0 * t.possession_seconds / play_time,

@@ -10,6 +10,7 @@ use super::team::{TeamAi, apply_commands, team_view};
 use super::vision::{Timed, VisionSim};
 use super::world::{SimWorld, WorldEvent, robots_per_team};
 use crate::config::{Config, TeamColor};
+use crate::ai::skills::BALL_RADIUS;
 use crate::geometry::Vec2;
 use crate::io::logfile::{LogError, LogWriter, MessageType};
 use crate::io::radio::KickLatch;
@@ -65,6 +66,12 @@ pub struct PassCount {
 pub struct TeamFigures {
     pub goals: u32,
     pub shots: u32,
+    /// Shots whose straight path crosses the goal line between the posts.
+    pub shots_on_target: u32,
+    /// Shots the opponent's keeper (id 0) touched first.
+    pub shots_saved: u32,
+    /// Shots an opponent's field robot touched first.
+    pub shots_blocked: u32,
     pub passes: PassCount,
     pub fouls: u32,
     pub fouls_by_kind: BTreeMap<&'static str, u32>,
@@ -111,6 +118,8 @@ struct Stats {
     goals: Vec<GoalRecord>,
     /// A pass on its way: who kicked it.
     pass_in_flight: Option<(TeamColor, u32)>,
+    /// A shot on its way: who shot it (cleared by the next touch).
+    shot_in_flight: Option<TeamColor>,
     last_touch: Option<(TeamColor, u32)>,
 }
 
@@ -120,15 +129,30 @@ impl Stats {
             match *e {
                 WorldEvent::Kick { team, id, dir, .. } => {
                     self.pass_in_flight = None;
+                    self.shot_in_flight = None;
                     let ti = team_index(team);
-                    if is_shot(world, gc, team, world.ball.pos, dir) {
+                    if is_shot(world, gc, team, world.ball.pos, dir, 0.1) {
                         self.teams[ti].shots += 1;
+                        if is_shot(world, gc, team, world.ball.pos, dir, -BALL_RADIUS) {
+                            self.teams[ti].shots_on_target += 1;
+                        }
+                        self.shot_in_flight = Some(team);
                     } else {
                         self.teams[ti].passes.attempted += 1;
                         self.pass_in_flight = Some((team, id));
                     }
                 }
                 WorldEvent::Touch { team, id } => {
+                    if let Some(shooter) = self.shot_in_flight.take()
+                        && shooter != team
+                    {
+                        let t = &mut self.teams[team_index(shooter)];
+                        if id == 0 {
+                            t.shots_saved += 1;
+                        } else {
+                            t.shots_blocked += 1;
+                        }
+                    }
                     if let Some((kt, kid)) = self.pass_in_flight {
                         if (kt, kid) != (team, id) {
                             if kt == team {
@@ -166,8 +190,16 @@ impl Stats {
     }
 }
 
-/// Whether a kick from `from` along `dir` heads into the goal `team` attacks.
-fn is_shot(world: &SimWorld, gc: &GameController, team: TeamColor, from: Vec2, dir: Vec2) -> bool {
+/// Whether a kick from `from` along `dir` heads into the goal `team` attacks, widened by
+/// `margin` (m) at each post (negative: narrowed).
+fn is_shot(
+    world: &SimWorld,
+    gc: &GameController,
+    team: TeamColor,
+    from: Vec2,
+    dir: Vec2,
+    margin: f32,
+) -> bool {
     let f = world.field;
     let goal_x = if gc.on_positive_half(team) {
         -f.half_length
@@ -178,7 +210,7 @@ fn is_shot(world: &SimWorld, gc: &GameController, team: TeamColor, from: Vec2, d
         return false;
     }
     let t = (goal_x - from.x) / dir.x;
-    (from.y + dir.y * t).abs() <= f.goal_width / 2.0 + 0.1
+    (from.y + dir.y * t).abs() <= f.goal_width / 2.0 + margin
 }
 
 /// Where the match goes as an SSL log.
@@ -343,6 +375,10 @@ impl<W: Write> MatchRunner<W> {
         self.stats.on_events(&events, &self.world, &self.gc);
         let known = self.gc.events.len();
         let actions = self.gc.update(&self.world, &events);
+        if !self.gc.ball_in_play() {
+            // A stoppage ends a shot's flight: the next touch is a restart, not a save.
+            self.stats.shot_in_flight = None;
+        }
         for e in &self.gc.events[known..] {
             if let RefEventKind::Goal { by } = e.kind {
                 self.stats.goals.push(GoalRecord {
