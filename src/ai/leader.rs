@@ -237,7 +237,15 @@ impl Team {
             && id == leader.id
             && world.time - since < 0.8
         {
-            return d;
+            // A held shot follows the goal's open stretch as the defenders move (with the goal
+            // shut for now, it keeps its aim).
+            let Decision::Shoot { speed, .. } = d else {
+                return d;
+            };
+            return match skills::best_shot(world, ball.pos, Some(leader.id)) {
+                Some((point, _)) => Decision::Shoot { point, speed },
+                None => d,
+            };
         }
         let d = attack::decide(world, leader, ball, &self.config, self.planner.as_mut());
         if matches!(d, Decision::Shoot { .. } | Decision::Clear { .. }) {

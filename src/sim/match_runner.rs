@@ -9,8 +9,8 @@ use super::referee::{EPOCH_US, FoulKind, GameController, RefAction, RefEventKind
 use super::team::{TeamAi, apply_commands, team_view};
 use super::vision::{Timed, VisionSim};
 use super::world::{SimWorld, WorldEvent, robots_per_team};
-use crate::config::{Config, TeamColor};
 use crate::ai::skills::BALL_RADIUS;
+use crate::config::{Config, TeamColor};
 use crate::geometry::Vec2;
 use crate::io::logfile::{LogError, LogWriter, MessageType};
 use crate::io::radio::KickLatch;
@@ -190,7 +190,8 @@ impl Stats {
     }
 }
 
-/// Whether a kick from `from` along `dir` heads into the goal `team` attacks, widened by
+/// Whether a kick from `from` (in the attacking half) along `dir` heads into the goal `team`
+/// attacks, widened by
 /// `margin` (m) at each post (negative: narrowed).
 fn is_shot(
     world: &SimWorld,
@@ -206,7 +207,9 @@ fn is_shot(
     } else {
         f.half_length
     };
-    if dir.x * (goal_x - from.x) <= 0.0 {
+    // From the attacking half only: a clearance from our own half towards their goal is not
+    // a shot.
+    if dir.x * (goal_x - from.x) <= 0.0 || (goal_x - from.x).abs() > f.half_length {
         return false;
     }
     let t = (goal_x - from.x) / dir.x;
