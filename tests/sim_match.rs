@@ -147,6 +147,15 @@ fn press_is_deterministic_and_plays_a_whole_match() {
         "same seed, same match"
     );
     assert_eq!(a.blue_ai, "press");
+    // Shot outcomes: a subset of the shots each, and the baseline's keeper and defenders stop
+    // some of them.
+    let b = &a.blue;
+    assert!(b.shots_on_target <= b.shots, "{b:?}");
+    assert!(b.shots_saved + b.shots_blocked <= b.shots, "{b:?}");
+    assert!(
+        b.shots_saved + b.shots_blocked >= 1,
+        "no shot stopped: {b:?}"
+    );
     assert!(
         a.blue.shots >= 3,
         "press shot {} times in 120 s",

@@ -191,8 +191,7 @@ impl Stats {
 }
 
 /// Whether a kick from `from` (in the attacking half) along `dir` heads into the goal `team`
-/// attacks, widened by
-/// `margin` (m) at each post (negative: narrowed).
+/// attacks, widened by `margin` (m) at each post (negative: narrowed).
 fn is_shot(
     world: &SimWorld,
     gc: &GameController,
