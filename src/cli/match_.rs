@@ -260,7 +260,7 @@ fn text(r: &MatchReport) -> String {
             }
         );
     }
-    s += "        (shots: kicks aimed between the opponent's posts, on target or not; possession: share of \
+    s += "        (shots: kicks from the attacking half aimed at the goal, up to 0.1 m wide of a post; on target: between the posts; possession: share of \
           ball-in-play time each team touched the ball last)\n";
     s += &format!(
         "{:.0} s simulated (playing time plus stoppages and the half-time break) in {:.2} s: {:.0}x real time\n",
