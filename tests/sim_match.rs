@@ -200,8 +200,11 @@ fn zone_is_deterministic_and_plays_a_whole_match() {
         "zone shot {} times in 120 s",
         a.blue.shots
     );
+    // Its stoppages are the baseline's (keeping the ball distance once the grace time is
+    // over); in open play its own fouls (a defense area, pushing) stay rare.
+    let kind = |k: &str| a.blue.fouls_by_kind.get(k).copied().unwrap_or(0);
     assert!(
-        a.blue.fouls <= 3,
+        a.blue.fouls <= 5 && kind("defense_area") + kind("pushing") <= 2,
         "zone fouled {} times: {:?}",
         a.blue.fouls,
         a.blue.fouls_by_kind

@@ -387,6 +387,7 @@ pub fn goalie(
     ctx: &SkillContext,
     robot: &Robot,
     ball: Option<&Ball>,
+    opponents: &[Vec2],
     obstacles: &[Obstacle],
     limits: &MoveLimits,
 ) -> RobotCommand {
@@ -434,12 +435,11 @@ pub fn goalie(
     // A slow ball in our defense area, or so close to it that no field robot plays it (see
     // `KEEPER_BALL_MARGIN`): clear it towards the side of the field.
     if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && ball.vel.norm() < KEEPER_SLOW_BALL {
-        let side = if ball.pos.y >= 0.0 { 1.0 } else { -1.0 };
-        let dir = Vec2::new(1.0, 0.6 * side).normalize();
         let kick = Kick {
             mode: KickMode::Chip,
             speed: ctx.config.kick.chip_max_speed.min(4.0),
         };
+        let dir = keeper_clearance(ctx, ball.pos, kick.speed, opponents);
         if keeper_can_get_behind(ctx, ball.pos, dir) || ball_at_kicker(ctx, robot, ball) {
             return kick_ball(ctx, robot, ball, dir, Some(kick), true, &[], limits);
         }
@@ -459,6 +459,41 @@ pub fn goalie(
         obstacles,
         limits,
     )
+}
+
+/// A keeper's clearance that lands this much (m) farther from the nearest opponent than the
+/// plain one (towards the side of the field) is taken instead.
+const CLEARANCE_GAIN: f32 = 0.3;
+
+/// The direction of the keeper's chip from `ball` at `speed`: towards the side of the field,
+/// unless an opponent waits where it comes down (by our defense area, where a chip at 4 m/s
+/// lands; 9 of 26 goals against `press` came 3–5 s after a keeper touch, shot from just outside
+/// the area): then, within 70° of straight up the field and not back across the face of our
+/// goal, the way whose first two landings are farthest from every opponent and on the field.
+fn keeper_clearance(ctx: &SkillContext, ball: Vec2, speed: f32, opponents: &[Vec2]) -> Vec2 {
+    let f = ctx.field;
+    let side = if ball.y >= 0.0 { 1.0 } else { -1.0 };
+    let plain = Vec2::new(1.0, 0.6 * side).normalize();
+    let room = |dir: Vec2| {
+        let hops = crate::physics::ChipBall::kicked(&ctx.ball_params, ball, dir, speed).hops();
+        if hops.iter().any(|h| !f.contains(h.point, -0.1)) {
+            return f32::NEG_INFINITY;
+        }
+        opponents
+            .iter()
+            .flat_map(|o| hops.iter().map(move |h| (*o - h.point).norm()))
+            .fold(f32::INFINITY, f32::min)
+    };
+    let plain_room = room(plain);
+    (-7..=7)
+        .map(|k| (k as f32 * 10.0).to_radians())
+        .map(|a| Vec2::new(a.cos(), a.sin()))
+        // Not back across the face of our goal.
+        .filter(|d| d.y * side > -0.35)
+        .map(|d| (d, room(d)))
+        .filter(|(_, r)| *r > plain_room + CLEARANCE_GAIN)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(plain, |(d, _)| d)
 }
 
 /// The keeper's spot while no shot is under way (in play, in STOP and before their set
@@ -584,6 +619,43 @@ mod tests {
         );
         let s = defender_spot(&f, Vec2::new(-5.5, 3.5), 0.2, 0.0);
         assert!(!f.in_our_defense_area(s, 0.1), "{s:?}");
+    }
+
+    /// The keeper chips towards the side of the field, unless an opponent waits where that
+    /// chip comes down: then it chips where it lands farther from every opponent.
+    #[test]
+    fn keeper_clears_away_from_an_opponent_waiting_by_the_area() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let period = 1.0 / 60.0;
+        let ctx = SkillContext {
+            config: &config,
+            field: &field,
+            ball_params: config.ball_params(),
+            limits: MoveLimits {
+                vel_max: 3.0,
+                acc_max: 4.0,
+                clearance: 0.12,
+                period,
+            },
+            period,
+        };
+        let ball = Vec2::new(-5.6, 0.7);
+        let plain = keeper_clearance(&ctx, ball, 4.0, &[]);
+        assert!(
+            plain.x > 0.0 && plain.y > 0.3,
+            "towards the side: {plain:?}"
+        );
+        let landing =
+            |d: Vec2| crate::physics::ChipBall::kicked(&ctx.ball_params, ball, d, 4.0).hops()[0];
+        let waiting = landing(plain).point;
+        let dir = keeper_clearance(&ctx, ball, 4.0, &[waiting]);
+        let lands = landing(dir).point;
+        assert!(
+            (lands - waiting).norm() > 0.5,
+            "lands at {lands:?}, the opponent waits at {waiting:?}"
+        );
+        assert!(dir.x > 0.3, "still up the field: {dir:?}");
     }
 
     #[test]

@@ -74,7 +74,15 @@ impl TeamAi for PressAi {
         let mut out = Vec::with_capacity(world.ours.len());
         let keeper = world.ours.iter().find(|r| r.id == 0);
         if let Some(k) = keeper {
-            out.push(skills::goalie(&ctx, k, Some(&ball), &[], &limits));
+            let opponents: Vec<Vec2> = world.theirs.iter().map(|r| r.pos).collect();
+            out.push(skills::goalie(
+                &ctx,
+                k,
+                Some(&ball),
+                &opponents,
+                &[],
+                &limits,
+            ));
         }
         // Field robots by the time they need to reach the ball.
         let mut field_robots: Vec<(&Robot, f32)> = world

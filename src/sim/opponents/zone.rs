@@ -104,7 +104,15 @@ impl TeamAi for ZoneAi {
         };
         let mut out = Vec::with_capacity(world.ours.len());
         if let Some(k) = world.ours.iter().find(|r| r.id == 0) {
-            out.push(skills::goalie(&ctx, k, Some(&ball), &[], &limits));
+            let opponents: Vec<Vec2> = world.theirs.iter().map(|r| r.pos).collect();
+            out.push(skills::goalie(
+                &ctx,
+                k,
+                Some(&ball),
+                &opponents,
+                &[],
+                &limits,
+            ));
         }
         // Field robots by the time they need to meet the ball.
         let mut field_robots: Vec<(&Robot, f32)> = world
