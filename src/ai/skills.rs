@@ -621,16 +621,11 @@ mod tests {
         assert!(!f.in_our_defense_area(s, 0.1), "{s:?}");
     }
 
-    /// The keeper chips towards the side of the field, unless an opponent waits where that
-    /// chip comes down: then it chips where it lands farther from every opponent.
-    #[test]
-    fn keeper_clears_away_from_an_opponent_waiting_by_the_area() {
-        let config = Config::builtin().unwrap();
-        let field = Field::default();
+    fn test_context<'a>(config: &'a Config, field: &'a Field) -> SkillContext<'a> {
         let period = 1.0 / 60.0;
-        let ctx = SkillContext {
-            config: &config,
-            field: &field,
+        SkillContext {
+            config,
+            field,
             ball_params: config.ball_params(),
             limits: MoveLimits {
                 vel_max: 3.0,
@@ -639,7 +634,16 @@ mod tests {
                 period,
             },
             period,
-        };
+        }
+    }
+
+    /// The keeper chips towards the side of the field, unless an opponent waits where that
+    /// chip comes down: then it chips where it lands farther from every opponent.
+    #[test]
+    fn keeper_clears_away_from_an_opponent_waiting_by_the_area() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
         let ball = Vec2::new(-5.6, 0.7);
         let plain = keeper_clearance(&ctx, ball, 4.0, &[]);
         assert!(
@@ -662,19 +666,7 @@ mod tests {
     fn one_touch_shot_only_when_the_goal_is_open_and_the_turn_small() {
         let config = Config::builtin().unwrap();
         let field = Field::default();
-        let period = 1.0 / 60.0;
-        let ctx = SkillContext {
-            config: &config,
-            field: &field,
-            ball_params: config.ball_params(),
-            limits: MoveLimits {
-                vel_max: 3.0,
-                acc_max: 4.0,
-                clearance: 0.12,
-                period,
-            },
-            period,
-        };
+        let ctx = test_context(&config, &field);
         let mut world = World::empty(field);
         let robot = Robot::at_rest(2, Vec2::new(3.0, -0.5), 0.0);
         let rolling = |pos: Vec2, vel: Vec2| Ball {

@@ -23,7 +23,33 @@ use crate::ai::skills::{self, SkillContext, angle_of};
 use crate::command::RobotCommand;
 use crate::config::Config;
 use crate::geometry::{Field, Vec2};
-use crate::world::{Robot, World};
+use crate::world::{Ball, Robot, World};
+
+/// The skill context of a sparring team: the configured robot and ball, on `field`.
+pub(crate) fn skill_context<'a>(config: &'a Config, field: &'a Field) -> SkillContext<'a> {
+    let limits = move_limits(config);
+    SkillContext {
+        config,
+        field,
+        ball_params: config.ball_params(),
+        limits,
+        period: limits.period,
+    }
+}
+
+/// The keeper (id 0) in open play: as our keeper plays (`skills::goalie`).
+pub(crate) fn keeper(ctx: &SkillContext, world: &World, ball: &Ball) -> Option<RobotCommand> {
+    let k = world.ours.iter().find(|r| r.id == 0)?;
+    let opponents: Vec<Vec2> = world.theirs.iter().map(|r| r.pos).collect();
+    Some(skills::goalie(
+        ctx,
+        k,
+        Some(ball),
+        &opponents,
+        &[],
+        &ctx.limits,
+    ))
+}
 
 /// The move limits of a sparring team: the configured robot's, at the radio rate.
 pub(crate) fn move_limits(config: &Config) -> MoveLimits {

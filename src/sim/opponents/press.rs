@@ -10,7 +10,7 @@
 //! - three form a wall where the line from their goal to the ball meets their defense area;
 //! - the rest mark the opponents nearest their goal, man to man, on the ball side of each.
 
-use super::{move_limits, obstacles, off_ball, take_nearest};
+use super::{keeper, obstacles, off_ball, skill_context, take_nearest};
 use crate::ai::motion::Obstacle;
 use crate::ai::skills::{self, SkillContext, angle_of};
 use crate::command::{Commands, Kick, RobotCommand};
@@ -61,29 +61,10 @@ impl TeamAi for PressAi {
             return Commands::stop_all(world.ours.iter().map(|r| r.id));
         };
         let field = world.field;
-        let config = &self.config;
-        let limits = move_limits(config);
-        let period = limits.period;
-        let ctx = SkillContext {
-            config,
-            field: &field,
-            ball_params: config.ball_params(),
-            limits,
-            period,
-        };
+        let ctx = skill_context(&self.config, &field);
+        let limits = ctx.limits;
         let mut out = Vec::with_capacity(world.ours.len());
-        let keeper = world.ours.iter().find(|r| r.id == 0);
-        if let Some(k) = keeper {
-            let opponents: Vec<Vec2> = world.theirs.iter().map(|r| r.pos).collect();
-            out.push(skills::goalie(
-                &ctx,
-                k,
-                Some(&ball),
-                &opponents,
-                &[],
-                &limits,
-            ));
-        }
+        out.extend(keeper(&ctx, world, &ball));
         // Field robots by the time they need to reach the ball.
         let mut field_robots: Vec<(&Robot, f32)> = world
             .ours

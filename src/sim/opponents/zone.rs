@@ -15,7 +15,7 @@
 //!   passing lane from the ball to the nearest opponent in its zone. Slots are filled by travel
 //!   time (Hungarian, with hysteresis), so the shape holds without robots swapping places.
 
-use super::{move_limits, obstacles, off_ball};
+use super::{keeper, obstacles, off_ball, skill_context};
 use crate::ai::roles::{RoleAssigner, Slot};
 use crate::ai::skills::{self, SkillContext, angle_of};
 use crate::command::{Commands, Kick, RobotCommand};
@@ -26,6 +26,7 @@ use crate::proto::Referee;
 use crate::sim::baseline::{BaselineAi, Mode, out_of_defense_areas};
 use crate::sim::team::TeamAi;
 use crate::world::{Ball, Robot, World};
+use std::sync::Arc;
 
 /// Shots from up to this far from the opponent goal (m).
 pub const SHOT_RANGE: f32 = 5.0;
@@ -59,7 +60,7 @@ const OUTLET_MIN_X: f32 = 0.5;
 const MOVING_BALL: f32 = 0.8;
 
 pub struct ZoneAi {
-    config: Config,
+    config: Arc<Config>,
     /// Referee compliance outside open play.
     rules: BaselineAi,
     /// Fills the outlet and block slots, keeping last frame's choice when it is nearly as good.
@@ -71,7 +72,7 @@ pub struct ZoneAi {
 impl ZoneAi {
     pub fn new(color: TeamColor, config: &Config) -> Self {
         Self {
-            config: config.clone(),
+            config: Arc::new(config.clone()),
             rules: BaselineAi::new(color, config),
             roles: RoleAssigner::new(0.4),
             outlet_spot: None,
@@ -93,27 +94,12 @@ impl TeamAi for ZoneAi {
             return Commands::stop_all(world.ours.iter().map(|r| r.id));
         };
         let field = world.field;
-        let config = self.config.clone();
-        let limits = move_limits(&config);
-        let ctx = SkillContext {
-            config: &config,
-            field: &field,
-            ball_params: config.ball_params(),
-            limits,
-            period: limits.period,
-        };
+        // Shared, so the context does not borrow `self` (the outlet's memory changes below).
+        let config = Arc::clone(&self.config);
+        let ctx = skill_context(&config, &field);
+        let limits = ctx.limits;
         let mut out = Vec::with_capacity(world.ours.len());
-        if let Some(k) = world.ours.iter().find(|r| r.id == 0) {
-            let opponents: Vec<Vec2> = world.theirs.iter().map(|r| r.pos).collect();
-            out.push(skills::goalie(
-                &ctx,
-                k,
-                Some(&ball),
-                &opponents,
-                &[],
-                &limits,
-            ));
-        }
+        out.extend(keeper(&ctx, world, &ball));
         // Field robots by the time they need to meet the ball.
         let mut field_robots: Vec<(&Robot, f32)> = world
             .ours
