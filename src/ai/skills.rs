@@ -382,7 +382,8 @@ pub const KEEPER_BALL_MARGIN: f32 = 0.05;
 pub const KEEPER_SLOW_BALL: f32 = 0.6;
 
 /// The goalkeeper: on the line between ball and goal centre, on the ball's path when a shot
-/// comes, clearing a slow ball out of the defense area.
+/// comes, clearing a slow ball out of the defense area away from the `opponents` (their
+/// robots' positions; empty: towards the side of the field).
 pub fn goalie(
     ctx: &SkillContext,
     robot: &Robot,
@@ -433,7 +434,8 @@ pub fn goalie(
         }
     }
     // A slow ball in our defense area, or so close to it that no field robot plays it (see
-    // `KEEPER_BALL_MARGIN`): clear it towards the side of the field.
+    // `KEEPER_BALL_MARGIN`): chip it clear (`keeper_clearance`: towards the side of the field,
+    // away from an attacker waiting where it would come down).
     if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && ball.vel.norm() < KEEPER_SLOW_BALL {
         let kick = Kick {
             mode: KickMode::Chip,
