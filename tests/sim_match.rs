@@ -5,7 +5,7 @@ use prost::Message;
 use tikitaka::config::{Config, TeamColor};
 use tikitaka::io::logfile::{LogReader, LogWriter, MessageType};
 use tikitaka::proto::{Referee, SslWrapperPacket};
-use tikitaka::sim::match_runner::{MatchRunner, Recorder};
+use tikitaka::sim::match_runner::{MatchReport, MatchRunner, Recorder};
 use tikitaka::sim::team;
 use tikitaka::sim::vision::VisionSim;
 use tikitaka::sim::world::SimWorld;
@@ -125,14 +125,12 @@ fn vision_packets_match_the_simulated_state() {
     );
 }
 
-/// The `press` sparring team: a whole match against the baseline ends, is deterministic, and
-/// press plays by the rules as a sparring team must (few fouls) while it beats the baseline's
-/// simple play (it presses, shoots and scores).
-#[test]
-fn press_is_deterministic_and_plays_a_whole_match() {
+/// A whole 120 s match of sparring team `name` (blue) against the baseline on seed 7, played
+/// twice: it must end, and the same seed must give the same match. Returns the first.
+fn sparring_match_twice(name: &str) -> MatchReport {
     let play = |seed: u64| {
         let c = config(60.0);
-        let blue = team::create("press", TeamColor::Blue, &c).unwrap();
+        let blue = team::create(name, TeamColor::Blue, &c).unwrap();
         let yellow = team::create("baseline", TeamColor::Yellow, &c).unwrap();
         let mut runner: MatchRunner<Vec<u8>> = MatchRunner::new(&c, seed, blue, yellow);
         let r = runner.run(400.0, false).unwrap();
@@ -146,7 +144,20 @@ fn press_is_deterministic_and_plays_a_whole_match() {
         (b.blue.goals, b.yellow.goals, b.blue.shots, b.referee_events),
         "same seed, same match"
     );
-    assert_eq!(a.blue_ai, "press");
+    assert_eq!(a.blue_ai, name);
+    // Goals carry who touched the ball before them.
+    for g in &a.goals {
+        assert!(!g.touches.is_empty(), "a goal without touches: {g:?}");
+    }
+    a
+}
+
+/// The `press` sparring team: a whole match against the baseline ends, is deterministic, and
+/// press plays by the rules as a sparring team must (few fouls) while it beats the baseline's
+/// simple play (it presses, shoots and scores).
+#[test]
+fn press_is_deterministic_and_plays_a_whole_match() {
+    let a = sparring_match_twice("press");
     // Shot outcomes: a subset of the shots each, and the baseline's keeper and defenders stop
     // some of them.
     let b = &a.blue;
@@ -167,33 +178,13 @@ fn press_is_deterministic_and_plays_a_whole_match() {
         a.blue.fouls,
         a.blue.fouls_by_kind
     );
-    // Goals carry who touched the ball before them.
-    for g in &a.goals {
-        assert!(!g.touches.is_empty(), "a goal without touches: {g:?}");
-    }
 }
 
 /// The `zone` sparring team: a whole match against the baseline ends, is deterministic, and
 /// zone plays by the rules (few fouls), passes (its counter-attacks) and shoots.
 #[test]
 fn zone_is_deterministic_and_plays_a_whole_match() {
-    let play = |seed: u64| {
-        let c = config(60.0);
-        let blue = team::create("zone", TeamColor::Blue, &c).unwrap();
-        let yellow = team::create("baseline", TeamColor::Yellow, &c).unwrap();
-        let mut runner: MatchRunner<Vec<u8>> = MatchRunner::new(&c, seed, blue, yellow);
-        let r = runner.run(400.0, false).unwrap();
-        assert!(runner.gc.is_over(), "the match ended");
-        r
-    };
-    let a = play(7);
-    let b = play(7);
-    assert_eq!(
-        (a.blue.goals, a.yellow.goals, a.blue.shots, a.referee_events),
-        (b.blue.goals, b.yellow.goals, b.blue.shots, b.referee_events),
-        "same seed, same match"
-    );
-    assert_eq!(a.blue_ai, "zone");
+    let a = sparring_match_twice("zone");
     // A counter-attacking side: fewer shots than press, but it gets forward and shoots.
     assert!(
         a.blue.shots >= 1,
@@ -214,8 +205,4 @@ fn zone_is_deterministic_and_plays_a_whole_match() {
         "zone passed {} times in 120 s",
         a.blue.passes.attempted
     );
-    // Goals carry who touched the ball before them.
-    for g in &a.goals {
-        assert!(!g.touches.is_empty(), "a goal without touches: {g:?}");
-    }
 }

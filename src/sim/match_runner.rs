@@ -131,9 +131,11 @@ impl Stats {
                     self.pass_in_flight = None;
                     self.shot_in_flight = None;
                     let ti = team_index(team);
-                    if is_shot(world, gc, team, world.ball.pos, dir, 0.1) {
+                    let half_goal = world.field.goal_width / 2.0;
+                    let crossing = goal_line_crossing(world, gc, team, world.ball.pos, dir);
+                    if let Some(y) = crossing.filter(|y| *y <= half_goal + SHOT_MARGIN) {
                         self.teams[ti].shots += 1;
-                        if is_shot(world, gc, team, world.ball.pos, dir, -BALL_RADIUS) {
+                        if y <= half_goal - BALL_RADIUS {
                             self.teams[ti].shots_on_target += 1;
                         }
                         self.shot_in_flight = Some(team);
@@ -190,29 +192,30 @@ impl Stats {
     }
 }
 
-/// Whether a kick from `from` (in the attacking half) along `dir` heads into the goal `team`
-/// attacks, widened by `margin` (m) at each post (negative: narrowed).
-fn is_shot(
+/// A kick aimed this far (m) wide of a post still counts as a shot.
+const SHOT_MARGIN: f32 = 0.1;
+
+/// How far from the centre (|y|, m) a kick from `from` along `dir` crosses the goal line of the
+/// goal `team` attacks; `None` for a kick away from it or from outside the attacking half (a
+/// clearance from our own half towards their goal is not a shot).
+fn goal_line_crossing(
     world: &SimWorld,
     gc: &GameController,
     team: TeamColor,
     from: Vec2,
     dir: Vec2,
-    margin: f32,
-) -> bool {
+) -> Option<f32> {
     let f = world.field;
     let goal_x = if gc.on_positive_half(team) {
         -f.half_length
     } else {
         f.half_length
     };
-    // From the attacking half only: a clearance from our own half towards their goal is not
-    // a shot.
     if dir.x * (goal_x - from.x) <= 0.0 || (goal_x - from.x).abs() > f.half_length {
-        return false;
+        return None;
     }
     let t = (goal_x - from.x) / dir.x;
-    (from.y + dir.y * t).abs() <= f.goal_width / 2.0 + margin
+    Some((from.y + dir.y * t).abs())
 }
 
 /// Where the match goes as an SSL log.

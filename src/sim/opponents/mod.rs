@@ -11,8 +11,8 @@
 //!   long passes (flat when the lane is open, chipped over it otherwise) to a forward outlet.
 //! - `idle` ([`idle`]): sends nothing; its robots stand where they are.
 //!
-//! The helpers below are what the sparring teams share: their obstacles, moving off the ball,
-//! and their move limits.
+//! The helpers below are what the sparring teams share: their skill context and move limits,
+//! their keeper, their obstacles, moving off the ball, and waiting at a defense area's edge.
 
 pub mod idle;
 pub mod press;
@@ -23,6 +23,7 @@ use crate::ai::skills::{self, SkillContext, angle_of};
 use crate::command::RobotCommand;
 use crate::config::Config;
 use crate::geometry::{Field, Vec2};
+use crate::sim::baseline::out_of_defense_areas;
 use crate::world::{Ball, Robot, World};
 
 /// The skill context of a sparring team: the configured robot and ball, on `field`.
@@ -72,6 +73,30 @@ pub(crate) fn off_ball(
 ) -> RobotCommand {
     let obs = obstacles(world, r.id, &world.field, ctx, true);
     skills::go_to(ctx, r, spot, angle_of(ball - r.pos), &obs, &ctx.limits)
+}
+
+/// The ball player's move while the ball lies in (or within 0.1 m of) a defense area: not in
+/// after it (a foul for a field robot), but to the area's edge nearest it, facing it. `None`
+/// when the ball is out of both areas.
+pub(crate) fn wait_at_area_edge(
+    ctx: &SkillContext,
+    r: &Robot,
+    ball: Vec2,
+    obs: &[Obstacle],
+) -> Option<RobotCommand> {
+    let f = ctx.field;
+    if !f.in_our_defense_area(ball, 0.1) && !f.in_their_defense_area(ball, 0.1) {
+        return None;
+    }
+    let spot = out_of_defense_areas(f, ball);
+    Some(skills::go_to(
+        ctx,
+        r,
+        spot,
+        angle_of(ball - r.pos),
+        obs,
+        &ctx.limits,
+    ))
 }
 
 /// Takes the robot of `rest` nearest `p` out of it.

@@ -10,9 +10,9 @@
 //! - three form a wall where the line from their goal to the ball meets their defense area;
 //! - the rest mark the opponents nearest their goal, man to man, on the ball side of each.
 
-use super::{keeper, obstacles, off_ball, skill_context, take_nearest};
+use super::{keeper, obstacles, off_ball, skill_context, take_nearest, wait_at_area_edge};
 use crate::ai::motion::Obstacle;
-use crate::ai::skills::{self, SkillContext, angle_of};
+use crate::ai::skills::{self, SkillContext};
 use crate::command::{Commands, Kick, RobotCommand};
 use crate::config::{Config, KickMode, TeamColor};
 use crate::geometry::Vec2;
@@ -78,25 +78,13 @@ impl TeamAi for PressAi {
             .collect();
         field_robots.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.id.cmp(&b.0.id)));
         let mut rest: Vec<&Robot> = field_robots.iter().map(|(r, _)| *r).collect();
-        let ball_in_area =
-            field.in_our_defense_area(ball.pos, 0.1) || field.in_their_defense_area(ball.pos, 0.1);
         if !rest.is_empty() {
             let chaser = rest.remove(0);
             let obs = obstacles(world, chaser.id, &field, &ctx, false);
-            out.push(if ball_in_area {
-                // Not into a defense area after the ball: wait at its edge.
-                let spot = out_of_defense_areas(&field, ball.pos);
-                skills::go_to(
-                    &ctx,
-                    chaser,
-                    spot,
-                    angle_of(ball.pos - chaser.pos),
-                    &obs,
-                    &limits,
-                )
-            } else {
-                play_ball(&ctx, world, chaser, &ball, &obs)
-            });
+            out.push(
+                wait_at_area_edge(&ctx, chaser, ball.pos, &obs)
+                    .unwrap_or_else(|| play_ball(&ctx, world, chaser, &ball, &obs)),
+            );
         }
         if !rest.is_empty() {
             // Close down from the side of our own goal, off the ball.

@@ -15,9 +15,10 @@
 //!   passing lane from the ball to the nearest opponent in its zone. Slots are filled by travel
 //!   time (Hungarian, with hysteresis), so the shape holds without robots swapping places.
 
-use super::{keeper, obstacles, off_ball, skill_context};
+use super::{keeper, obstacles, off_ball, skill_context, wait_at_area_edge};
+use crate::ai::motion::dist_point_segment;
 use crate::ai::roles::{RoleAssigner, Slot};
-use crate::ai::skills::{self, SkillContext, angle_of};
+use crate::ai::skills::{self, SkillContext};
 use crate::command::{Commands, Kick, RobotCommand};
 use crate::config::{Config, KickMode, TeamColor};
 use crate::geometry::{Field, Vec2};
@@ -177,12 +178,8 @@ impl ZoneAi {
     ) -> RobotCommand {
         let field = world.field;
         let obs = obstacles(world, r.id, &field, ctx, false);
-        let in_area =
-            field.in_our_defense_area(ball.pos, 0.1) || field.in_their_defense_area(ball.pos, 0.1);
-        if in_area {
-            // Not into a defense area after the ball: wait at its edge.
-            let spot = out_of_defense_areas(&field, ball.pos);
-            return skills::go_to(ctx, r, spot, angle_of(ball.pos - r.pos), &obs, &ctx.limits);
+        if let Some(cmd) = wait_at_area_edge(ctx, r, ball.pos, &obs) {
+            return cmd;
         }
         if !engage {
             let goal = field.our_goal();
@@ -420,12 +417,10 @@ fn keep_on_field(f: &Field, p: Vec2) -> Vec2 {
 
 /// Whether no opponent stands within [`LANE_CLEAR`] of the way from `a` to `b`.
 fn lane_open(world: &World, a: Vec2, b: Vec2) -> bool {
-    let d = b - a;
-    let len2 = d.norm_squared().max(1e-6);
-    world.theirs.iter().all(|o| {
-        let t = ((o.pos - a).dot(&d) / len2).clamp(0.0, 1.0);
-        (a + d * t - o.pos).norm() > LANE_CLEAR
-    })
+    world
+        .theirs
+        .iter()
+        .all(|o| dist_point_segment(o.pos, a, b) > LANE_CLEAR)
 }
 
 /// The chip speed whose first landing is nearest `distance` along `dir` (at most the kicker's
