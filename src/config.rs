@@ -33,6 +33,7 @@ pub struct Config {
     pub game: GameConfig,
     pub sim: SimConfig,
     pub score: ScoreConfig,
+    pub view: ViewConfig,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -683,6 +684,35 @@ pub enum ScorerKind {
     Mlp,
 }
 
+/// `[view]`: the web viewer that `run`, `sim`, `match --realtime`, `referee` and `view` serve
+/// (see `view::`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ViewConfig {
+    /// Serve the viewer at all.
+    pub enabled: bool,
+    /// Address of its web server; 127.0.0.1 keeps it on this machine.
+    pub addr: std::net::SocketAddr,
+    /// Frames per second sent to a page at most.
+    pub rate_hz: f32,
+    /// Best-scored members of the feasible set drawn per frame at most.
+    pub max_feasible: usize,
+    /// AI layers written into a recorded SSL log per second at most (`match --record`).
+    pub record_hz: f32,
+}
+
+impl Default for ViewConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            addr: std::net::SocketAddr::from(([127, 0, 0, 1], 8084)),
+            rate_hz: 30.0,
+            max_feasible: 1024,
+            record_hz: 10.0,
+        }
+    }
+}
+
 /// `[score]`: the scorer of the feasible set and its learning (see `score::`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -933,6 +963,8 @@ impl Config {
             ("ball.stop_speed", self.ball.stop_speed),
             ("ball.chip.gravity", self.ball.chip.gravity),
             ("pass.dt", self.pass.dt),
+            ("view.rate_hz", self.view.rate_hz),
+            ("view.record_hz", self.view.record_hz),
         ] {
             positive(k, v as f64);
         }

@@ -15,5 +15,6 @@ pub mod physics;
 pub mod proto;
 pub mod score;
 pub mod sim;
+pub mod view;
 pub mod viz;
 pub mod world;

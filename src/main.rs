@@ -17,6 +17,13 @@ struct Cli {
     /// Config files layered over config/default.toml, in order.
     #[arg(long, global = true)]
     config: Vec<PathBuf>,
+    /// Serve the web viewer at this address (run, sim, match --realtime, referee, view)
+    /// [config: view.addr, default 127.0.0.1:8084].
+    #[arg(long, global = true, value_name = "ADDR:PORT")]
+    view: Option<std::net::SocketAddr>,
+    /// No web viewer [config: view.enabled].
+    #[arg(long, global = true, conflicts_with = "view")]
+    no_view: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -84,6 +91,9 @@ enum Command {
     /// Train the pass scorer (deep Q-learning in self-play, or offline from SSL logs).
     #[command(subcommand)]
     Train(tikitaka::cli::train::TrainCommand),
+    /// Play an SSL log file (.log or .log.gz) in the web viewer: timeline of goals, fouls,
+    /// kicks and referee commands, seek, speed ×0.25…×8; our own logs show the AI's layers.
+    View { file: PathBuf },
     /// Experiments: `eval 4v4` (the paper's passing test), `eval passscore` (Fig. 6), `eval match` (MLP vs linear scorer), `eval ladder` (vs the sparring teams).
     #[command(subcommand)]
     Eval(tikitaka::cli::eval::EvalCommand),
@@ -188,6 +198,13 @@ fn user_id() -> String {
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     let mut config = Config::load(&cli.config)?;
+    if let Some(addr) = cli.view {
+        config.view.enabled = true;
+        config.view.addr = addr;
+    }
+    if cli.no_view {
+        config.view.enabled = false;
+    }
     match cli.command {
         Command::Run {
             seconds,
@@ -252,6 +269,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Heatmap(a) => tikitaka::cli::heatmap::run(&a, &config)?,
         Command::Train(c) => tikitaka::cli::train::run(c, &config)?,
         Command::Eval(c) => tikitaka::cli::eval::run(c, &config)?,
+        Command::View { file } => tikitaka::view::player::serve(&file, &config)?,
     }
     Ok(())
 }

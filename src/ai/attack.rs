@@ -48,6 +48,11 @@ pub trait PassPlanner {
 
     /// Blocks until a search under way has finished (benchmarks: the idle time between frames).
     fn wait(&mut self) {}
+
+    /// The feasible set of the last answered search, ranked, for the viewer.
+    fn feasible(&self) -> Option<&super::view::ShownFeasible> {
+        None
+    }
 }
 
 /// How good a shot from `from` with this open angle is, on the planners' score scale.

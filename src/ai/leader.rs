@@ -136,6 +136,7 @@ impl Team {
         } else {
             self.decide(world, leader, ball, skill)
         };
+        self.shown.decision = Some((leader.id, ball.pos, decision));
         let (dir, kick): (Vec2, Option<Kick>) = match decision {
             Decision::Shoot { point, speed } => (
                 point - ball.pos,

@@ -18,6 +18,7 @@ pub mod sim_team;
 pub mod skills;
 pub mod sweep_planner;
 pub mod threats;
+pub mod view;
 
 mod goalie;
 mod leader;
@@ -149,6 +150,8 @@ pub struct Team {
     /// The opponents' likely receivers (their sweep), for the markers.
     threats: threats::Threats,
     threat_ids: Vec<u32>,
+    /// What the last tick did, for the viewer.
+    shown: view::Shown,
 }
 
 impl Team {
@@ -217,6 +220,7 @@ impl Team {
             place_holding: None,
             threats: threats::Threats::new(config),
             threat_ids: Vec::new(),
+            shown: view::Shown::default(),
         }
     }
 
@@ -252,7 +256,15 @@ impl Team {
 
     /// One decision for every robot of ours.
     pub fn tick(&mut self, world: &World, ctx: &Context) -> Commands {
+        let commands = self.decide_all(world, ctx);
+        self.shown.situation = format!("{:?}", ctx.situation);
+        self.shown.record_commands(world, &commands.robots);
+        commands
+    }
+
+    fn decide_all(&mut self, world: &World, ctx: &Context) -> Commands {
         self.roles.clear();
+        self.shown.decision = None;
         if matches!(ctx.situation, Situation::Halt | Situation::Timeout) {
             self.pass = None;
             return Commands::stop_all(world.ours.iter().map(|r| r.id));
@@ -333,6 +345,7 @@ impl Team {
                 let cmd = self.lead(world, g, ctx, &skill, &ball, true);
                 out.push(cmd);
             } else {
+                self.roles.push((g.id, "keeper".into(), g.pos));
                 out.push(self.goalie(world, g, ctx, &skill));
             }
         }

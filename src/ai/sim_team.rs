@@ -62,4 +62,12 @@ impl TeamAi for SimTeam {
     fn name(&self) -> &str {
         &self.name
     }
+
+    fn view_layers(
+        &self,
+        frame: &crate::world::Frame,
+        max_feasible: usize,
+    ) -> Option<crate::view::frame::AiView> {
+        Some(self.team.view_layers(frame, max_feasible))
+    }
 }

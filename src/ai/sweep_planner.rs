@@ -6,6 +6,7 @@
 
 use super::attack::{Decision, PassKick, PassPlanner, shot_score};
 use super::skills::best_shot;
+use super::view::{FeasiblePoint, ShownFeasible};
 use crate::command::Kick;
 use crate::config::Config;
 use crate::geometry::Vec2;
@@ -84,6 +85,8 @@ pub struct SweepPassPlanner {
     pub goalie: Option<u32>,
     /// The last call found no usable sweep and one is under way.
     pending: bool,
+    /// The last ranked feasible set, for the viewer.
+    shown: ShownFeasible,
 }
 
 impl SweepPassPlanner {
@@ -101,6 +104,7 @@ impl SweepPassPlanner {
             scorer,
             goalie: None,
             pending: false,
+            shown: ShownFeasible::default(),
         }
     }
 
@@ -163,6 +167,7 @@ impl SweepPassPlanner {
         };
         let mut ranked: Vec<(&Cacop, f32)> = playable.iter().zip(scores).collect();
         ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
+        self.show(world.time, &ranked);
         let best = if recheck {
             let frame = Frame::new(&self.config, world, leader, self.goalie)?;
             ranked.iter().take(RECHECKED).find_map(|(c, _)| {
@@ -197,6 +202,26 @@ impl SweepPassPlanner {
     }
 }
 
+impl SweepPassPlanner {
+    /// Keeps the ranked set for the viewer, its scores rescaled to 0..1.
+    fn show(&mut self, time: f64, ranked: &[(&Cacop, f32)]) {
+        let (lo, hi) = ranked.iter().fold((f32::MAX, f32::MIN), |(a, b), (_, s)| {
+            (a.min(*s), b.max(*s))
+        });
+        let span = (hi - lo).max(1e-6);
+        self.shown.time = time;
+        self.shown.points.clear();
+        self.shown
+            .points
+            .extend(ranked.iter().map(|(c, s)| FeasiblePoint {
+                point: Vec2::new(c.point[0], c.point[1]),
+                chip: c.action.mode == crate::config::KickMode::Chip,
+                receiver: c.receiver,
+                score: (s - lo) / span,
+            }));
+    }
+}
+
 impl PassPlanner for SweepPassPlanner {
     fn best_pass(
         &mut self,
@@ -226,5 +251,9 @@ impl PassPlanner for SweepPassPlanner {
 
     fn wait(&mut self) {
         self.pipeline.wait();
+    }
+
+    fn feasible(&self) -> Option<&ShownFeasible> {
+        Some(&self.shown)
     }
 }

@@ -63,7 +63,11 @@ pub fn play(args: &MatchArgs, config: &Config) -> anyhow::Result<MatchReport> {
     if let Some(path) = &args.record {
         let writer = LogWriter::create(path, true)
             .with_context(|| format!("cannot create log file {}", path.display()))?;
-        runner = runner.with_recorder(&config, seed, Recorder::new(writer));
+        let recorder = Recorder::new(writer).with_layers_rate(config.view.record_hz);
+        runner = runner.with_recorder(&config, seed, recorder);
+    }
+    if args.realtime {
+        runner = runner.with_viewer(crate::view::Viewer::start(&config.view, "match"));
     }
     let report = runner
         .run(match_limit(&config, args.seconds), args.realtime)

@@ -36,12 +36,19 @@ pub fn play(
         crate::sim::team::create(name, color, config)
             .map_err(|e| anyhow::anyhow!("--{}: {e}", super::referee::name(color)))?;
     }
+    let first = if blue != "idle" {
+        TeamColor::Blue
+    } else {
+        TeamColor::Yellow
+    };
     let n = &config.network;
     let stop = Arc::new(AtomicBool::new(false));
     let sim = if simulator == Simulator::Sim {
         let mut opts = ServerOptions::from_config(config);
         opts.vision = Endpoint::new(n.vision_group, n.vision_port).on(n.interface);
         opts.referee = None;
+        // The viewer is the first team's (it has the AI's layers).
+        opts.view = false;
         let (config, stop) = (config.clone(), stop.clone());
         Some(
             std::thread::Builder::new()
@@ -56,6 +63,8 @@ pub fn play(
         c.team.color = color;
         c.team.ai = ai.to_string();
         c.radio.backend = RadioBackend::Grsim;
+        // One viewer: the first team that plays (it has the AI's layers).
+        c.view.enabled &= color == first;
         c
     };
     let totals = [
@@ -82,7 +91,8 @@ pub fn play(
                 ))
             })
             .collect();
-        let config = config.clone();
+        let mut config = config.clone();
+        config.view.enabled = false;
         let result = tokio::task::spawn_blocking(move || referee(&args, &config)).await;
         for t in teams {
             t.abort();

@@ -246,6 +246,8 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
     let mut last_sent: Option<(Instant, u32)> = None;
     let (mut commands_sent, mut placements) = (0u64, 0u64);
     let mut logged = 0;
+    let mut viewer = crate::view::Viewer::start(&config.view, "referee");
+    let ball_params = config.ball_params();
     while !gc.is_over() && started.elapsed().as_secs_f64() < limit {
         anyhow::ensure!(
             vision.frames > 0 || started.elapsed() < NO_VISION_TIMEOUT,
@@ -293,6 +295,20 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
             commands_sent += u64::from(changed);
             last_sent = Some((Instant::now(), msg.command_counter));
         }
+        crate::view::Viewer::offer(&mut viewer, || {
+            let tracked = vision.world();
+            let mut f = crate::view::ViewFrame::from_vision_world(
+                "referee",
+                &tracked,
+                TeamColor::Blue,
+                &ball_params,
+            );
+            f.referee = Some(crate::view::frame::RefereeView::from_packet(&msg));
+            f.stat("vision frames", vision.frames);
+            f.stat("commands sent", commands_sent);
+            f.stat("placements", placements);
+            f
+        });
         next_tick += period;
         let now = Instant::now();
         if next_tick > now {

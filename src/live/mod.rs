@@ -13,6 +13,8 @@ use crate::config::Config;
 use crate::io::decode::{Counters, decode_referee, decode_vision};
 use crate::io::multicast::{Endpoint, receiver};
 use crate::proto::{Referee, SslWrapperPacket};
+use crate::view::Viewer;
+use crate::view::frame::{RefereeView, ViewFrame};
 use crate::world::game::GameTracker;
 use crate::world::tracker::Tracker;
 use anyhow::Context as _;
@@ -189,6 +191,18 @@ impl Brain {
         }
     }
 
+    /// The AI's layers for the viewer (ours, or a sparring team that has some).
+    fn view_layers(
+        &self,
+        frame: &crate::world::Frame,
+        max_feasible: usize,
+    ) -> Option<crate::view::frame::AiView> {
+        match self {
+            Brain::Ours(team) => Some(team.view_layers(frame, max_feasible)),
+            Brain::Sparring { ai, .. } => ai.view_layers(frame, max_feasible),
+        }
+    }
+
     fn push_referee(&mut self, r: Referee) {
         if let Brain::Sparring { referee, .. } = self {
             *referee = r;
@@ -272,6 +286,9 @@ pub async fn run_with_totals(
     let mut last_status = Instant::now();
     let started = Instant::now();
     let mut last_commands = Commands::default();
+    let mut viewer = Viewer::start(&config.view, "run");
+    let mut last_referee_packet: Option<Referee> = None;
+    let ball_params = config.ball_params();
     loop {
         tokio::select! {
             input = rx.recv() => match input {
@@ -287,6 +304,9 @@ pub async fn run_with_totals(
                 }
                 Some(Input::Referee(r)) => {
                     game.push_referee(&r);
+                    if viewer.is_some() {
+                        last_referee_packet = Some(r.clone());
+                    }
                     brain.push_referee(r);
                     saw_referee = true;
                     last_referee = Instant::now();
@@ -351,6 +371,21 @@ pub async fn run_with_totals(
                     .iter()
                     .any(|r| commands.robots.iter().all(|c| c.id != r.id));
                 histogram.record(tick_us);
+                Viewer::offer(&mut viewer, || {
+                    let mut f = ViewFrame::from_world("run", &world, frame, &ball_params);
+                    f.referee = last_referee_packet.as_ref().map(RefereeView::from_packet);
+                    f.ai = brain.view_layers(&frame, config.view.max_feasible);
+                    f.stat("team", format!("{:?} ({})", config.team.color, brain.name()).to_lowercase());
+                    f.stat("radio", radio.name());
+                    f.stat("tick", format!("{:.2} ms", tick_us as f64 / 1e3));
+                    f.stat("late frames", stats.late);
+                    f.stat("bad vision packets", vision_counters.lock().map(|c| c.bad).unwrap_or(0));
+                    f.stat("bad referee packets", referee_counters.lock().map(|c| c.bad).unwrap_or(0));
+                    if silent {
+                        f.stat("vision", "SILENT: robots stopped");
+                    }
+                    f
+                });
                 if let Ok(mut t) = totals.lock() {
                     t.ticks += 1;
                     if t.ticks % 60 == 1 {

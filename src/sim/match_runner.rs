@@ -221,11 +221,46 @@ fn goal_line_crossing(
 /// Where the match goes as an SSL log.
 pub struct Recorder<W: Write> {
     writer: LogWriter<W>,
+    /// Seconds between two records of the AI's layers (`view.record_hz`), and the last one.
+    layers_every: f64,
+    layers_last: Option<f64>,
 }
+
+/// Members of the feasible set a recorded frame of AI layers keeps at most (a log stays small).
+const RECORDED_FEASIBLE: usize = 256;
 
 impl<W: Write> Recorder<W> {
     pub fn new(writer: LogWriter<W>) -> Self {
-        Self { writer }
+        Self {
+            writer,
+            layers_every: 0.1,
+            layers_last: None,
+        }
+    }
+
+    /// AI layers at most `hz` times a simulated second.
+    pub fn with_layers_rate(mut self, hz: f32) -> Self {
+        self.layers_every = 1.0 / hz.max(0.01) as f64;
+        self
+    }
+
+    fn layers_due(&self, time: f64) -> bool {
+        self.layers_last
+            .is_none_or(|t| time - t >= self.layers_every - 1e-9)
+    }
+
+    /// Our AI's layers beside vision and referee (`view::AI_LAYERS_MESSAGE_TYPE`).
+    fn layers(&mut self, time: f64, layers: &crate::view::frame::AiView) -> Result<(), LogError> {
+        self.layers_last = Some(time);
+        let json = serde_json::to_vec(layers).map_err(|e| LogError::Io {
+            offset: 0,
+            source: std::io::Error::other(e),
+        })?;
+        self.writer.write(
+            Self::ns(time),
+            MessageType::Other(crate::view::AI_LAYERS_MESSAGE_TYPE),
+            &json,
+        )
     }
 
     fn ns(time: f64) -> i64 {
@@ -285,6 +320,9 @@ pub struct MatchRunner<W: Write> {
     /// Per team (blue, yellow): what a radio does to kick requests before they reach the
     /// robots (sent once, then held off), so that a team meets the same kicker as in grSim.
     kick_latches: [KickLatch; 2],
+    /// The web viewer of a match played in real time (`match --realtime`).
+    viewer: Option<crate::view::Viewer>,
+    max_feasible: usize,
 }
 
 impl<W: Write> MatchRunner<W> {
@@ -319,7 +357,16 @@ impl<W: Write> MatchRunner<W> {
             stats: Stats::default(),
             vision: None,
             recorder: None,
+            viewer: None,
+            max_feasible: config.view.max_feasible,
         }
+    }
+
+    /// Shows the match in the web viewer (the simulator's truth, the referee, and the layers
+    /// of the first team whose AI has some).
+    pub fn with_viewer(mut self, viewer: Option<crate::view::Viewer>) -> Self {
+        self.viewer = viewer;
+        self
     }
 
     /// Generates vision packets every tick (for recording or a vision-fed perception).
@@ -372,6 +419,7 @@ impl<W: Write> MatchRunner<W> {
             }
             apply_commands(&mut self.world, p.color, positive, &commands);
         }
+        self.show(&referee)?;
         let mut events = Vec::new();
         for _ in 0..self.steps_per_tick {
             self.world.step();
@@ -424,6 +472,49 @@ impl<W: Write> MatchRunner<W> {
         }
         if self.gc.command() == Command::Stop {
             self.stats.pass_in_flight = None;
+        }
+        Ok(())
+    }
+
+    /// The AI's layers into the recording and the viewer, when either wants them.
+    fn show(&mut self, referee: &Referee) -> Result<(), LogError> {
+        let record = self
+            .recorder
+            .as_ref()
+            .is_some_and(|r| r.layers_due(self.world.time));
+        let view = self.viewer.as_ref().is_some_and(|v| v.due());
+        if !record && !view {
+            return Ok(());
+        }
+        let shown = self.players.iter().find_map(|p| {
+            let frame = crate::world::Frame::new(p.color, self.gc.on_positive_half(p.color));
+            p.ai.view_layers(&frame, self.max_feasible)
+                .map(|layers| (p.color, layers))
+        });
+        if record && let (Some(r), Some((_, layers))) = (self.recorder.as_mut(), shown.as_ref()) {
+            let mut layers = layers.clone();
+            layers.feasible.truncate(RECORDED_FEASIBLE);
+            r.layers(self.world.time, &layers)?;
+        }
+        if view && let Some(v) = self.viewer.as_mut() {
+            let color = shown.as_ref().map_or(TeamColor::Blue, |s| s.0);
+            let truth = team_view(&self.world, color, false);
+            let mut f = crate::view::ViewFrame::from_vision_world(
+                "match",
+                &truth,
+                color,
+                &self.world.ball_params,
+            );
+            f.our_goal_x = if self.gc.on_positive_half(color) {
+                1.0
+            } else {
+                -1.0
+            };
+            f.referee = Some(crate::view::frame::RefereeView::from_packet(referee));
+            f.ai = shown.map(|s| s.1);
+            f.stat("blue", self.players[0].ai.name());
+            f.stat("yellow", self.players[1].ai.name());
+            v.publish(&f);
         }
         Ok(())
     }

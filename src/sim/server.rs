@@ -47,6 +47,8 @@ pub struct ServerOptions {
     pub yellow_port: u16,
     /// Stop after this much simulated time (None: until `stop` is set).
     pub seconds: Option<f64>,
+    /// Serve the web viewer (`[view]`): the simulator's truth and its referee's state.
+    pub view: bool,
 }
 
 impl ServerOptions {
@@ -68,6 +70,7 @@ impl ServerOptions {
             blue_port: n.simulation_blue_port,
             yellow_port: n.simulation_yellow_port,
             seconds: None,
+            view: config.view.enabled,
         }
     }
 }
@@ -137,6 +140,11 @@ pub fn serve(
     let mut buf = vec![0u8; 65536];
     // grSim sends robot status to the address commands came from.
     let mut status_to: [Option<Ipv4Addr>; 2] = [None, None];
+    let mut viewer = if opts.view {
+        crate::view::Viewer::start(&config.view, "sim")
+    } else {
+        None
+    };
     while !stop.load(Ordering::Relaxed) && opts.seconds.is_none_or(|s| world.time < s) {
         // grSim legacy commands and replacements.
         while let Ok((len, from)) = grsim_in.recv_from(&mut buf) {
@@ -234,6 +242,24 @@ pub fn serve(
             }
         }
         stats.frames += 1;
+        crate::view::Viewer::offer(&mut viewer, || {
+            let truth = crate::sim::team::team_view(&world, TeamColor::Blue, false);
+            let mut f = crate::view::ViewFrame::from_vision_world(
+                "sim",
+                &truth,
+                TeamColor::Blue,
+                &world.ball_params,
+            );
+            f.referee = gc
+                .as_ref()
+                .map(|g| crate::view::frame::RefereeView::from_packet(&g.message()));
+            f.stat("speed", format!("×{speed:.2}"));
+            f.stat("vision packets", stats.vision_packets);
+            f.stat("grSim packets", stats.grsim_packets);
+            f.stat("robot control packets", stats.robot_control_packets);
+            f.stat("bad packets", stats.bad_packets);
+            f
+        });
         // Keep to (simulation speed ×) real time.
         wall_sim += tick / speed.max(1e-3);
         let ahead = wall_sim - start.elapsed().as_secs_f64();

@@ -23,6 +23,17 @@ pub trait TeamAi: Send {
     }
 
     fn name(&self) -> &str;
+
+    /// The AI's layers for the viewer (`view::`), in the vision frame of `frame` (the frame
+    /// its worlds come in). Only our own AI has them.
+    fn view_layers(
+        &self,
+        frame: &crate::world::Frame,
+        max_feasible: usize,
+    ) -> Option<crate::view::frame::AiView> {
+        let _ = (frame, max_feasible);
+        None
+    }
 }
 
 /// Builds a team AI by name: "baseline", or "ai" (the project's AI where it is registered;

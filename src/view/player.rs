@@ -1,0 +1,396 @@
+//! The log player: an SSL log (plain or .gz) read once into frames at the vision rate and a
+//! timeline of what happened (referee commands, goals, fouls, kicks), then played to each page
+//! on its own (play, pause, seek, ×0.25 … ×8).
+//!
+//! Vision goes through the same tracker as `run` (so a league log shows merged robots and a
+//! ball with its predicted roll); referee messages give the score and state; our own logs
+//! also carry the AI's layers (`AI_LAYERS_MESSAGE_TYPE`), which are shown from the moment they
+//! were recorded until the next.
+
+use super::AI_LAYERS_MESSAGE_TYPE;
+use super::frame::{AiView, RefereeView, ViewFrame};
+use super::server::ClientMessage;
+use crate::config::{Config, TeamColor};
+use crate::io::decode::{decode_referee, decode_vision};
+use crate::io::logfile::{LogReader, MessageType};
+use crate::world::{Frame, Tracker};
+use anyhow::Context as _;
+use serde::Serialize;
+use std::path::Path;
+use std::sync::Arc;
+
+/// Frames closer than this (s) are merged into one.
+const FRAME_STEP: f64 = 1.0 / 60.0;
+
+/// Something a timeline marks.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TimelineEvent {
+    /// Seconds since the log's start.
+    pub t: f64,
+    /// "goal", "foul", "kick" or "command".
+    pub kind: &'static str,
+    pub label: String,
+}
+
+/// One stored frame: the picture, and the AI layers in force (an index into `layers`).
+struct Stored {
+    frame: ViewFrame,
+    layers: Option<usize>,
+}
+
+/// A whole log, ready to play.
+pub struct Recording {
+    name: String,
+    start: f64,
+    frames: Vec<Stored>,
+    layers: Vec<Arc<AiView>>,
+    pub events: Vec<TimelineEvent>,
+    /// Messages that did not decode (skipped).
+    pub bad_messages: u64,
+}
+
+/// What counts in the timeline from one referee message to the next.
+#[derive(Default)]
+struct RefereeMemory {
+    command: Option<String>,
+    score: (u32, u32),
+    fouls: (u32, u32),
+}
+
+/// Builds a recording message by message.
+struct Loader {
+    tracker: Tracker,
+    params: crate::physics::BallParams,
+    frames: Vec<Stored>,
+    layers: Vec<Arc<AiView>>,
+    events: Vec<TimelineEvent>,
+    memory: RefereeMemory,
+    referee: Option<RefereeView>,
+    blue_positive: Option<bool>,
+    /// Record time of the first message (s).
+    start: Option<f64>,
+    /// The newest vision instant not yet turned into a frame: (capture time, record time).
+    pending: Option<(f64, f64)>,
+    bad: u64,
+}
+
+/// The tracker's frame in the player: the vision frame, blue as "ours" (colours stay right).
+const VISION_FRAME: Frame = Frame {
+    color: TeamColor::Blue,
+    flip: false,
+};
+
+impl Loader {
+    fn new(config: &Config) -> Self {
+        Self {
+            tracker: Tracker::new(config),
+            params: config.ball_params(),
+            frames: Vec::new(),
+            layers: Vec::new(),
+            events: Vec::new(),
+            memory: RefereeMemory::default(),
+            referee: None,
+            blue_positive: None,
+            start: None,
+            pending: None,
+            bad: 0,
+        }
+    }
+
+    fn message(&mut self, kind: MessageType, payload: &[u8], t: f64) {
+        let start = *self.start.get_or_insert(t);
+        match kind {
+            MessageType::Vision => {
+                let Ok(p) = decode_vision(payload) else {
+                    self.bad += 1;
+                    return;
+                };
+                if let Some(g) = &p.geometry {
+                    self.tracker.push_geometry(g);
+                }
+                let Some(d) = &p.detection else { return };
+                // All cameras of one instant first, then the frame.
+                if let Some((capture, _)) = self.pending
+                    && d.t_capture > capture + 1e-4
+                {
+                    self.emit();
+                }
+                self.tracker.push_detection(d, t);
+                if self.pending.is_none_or(|(c, _)| d.t_capture > c + 1e-4) {
+                    self.pending = Some((d.t_capture, t));
+                }
+            }
+            MessageType::Referee => {
+                let Ok(r) = decode_referee(payload) else {
+                    self.bad += 1;
+                    return;
+                };
+                let view = RefereeView::from_packet(&r);
+                self.memory.note(&view, &r, t - start, &mut self.events);
+                self.blue_positive = r.blue_team_on_positive_half.or(self.blue_positive);
+                self.referee = Some(view);
+            }
+            MessageType::Other(AI_LAYERS_MESSAGE_TYPE) => {
+                match serde_json::from_slice::<AiView>(payload) {
+                    Ok(a) => self.layers.push(Arc::new(a)),
+                    Err(_) => self.bad += 1,
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// Turns the pending vision instant into a frame (at most one per `FRAME_STEP`), and its
+    /// kicks into timeline events.
+    fn emit(&mut self) {
+        let (Some((capture, t)), Some(start)) = (self.pending, self.start) else {
+            return;
+        };
+        for k in self.tracker.take_kicks() {
+            let by = k.kicker.map_or("kick".to_string(), |r| {
+                format!("kick by {:?} {}", r.color, r.id)
+            });
+            self.events.push(TimelineEvent {
+                t: t - start,
+                kind: "kick",
+                label: format!(
+                    "{} {:.1} m/s{}",
+                    by.to_lowercase(),
+                    k.speed,
+                    if k.chip { " (chip)" } else { "" }
+                ),
+            });
+        }
+        if self
+            .frames
+            .last()
+            .is_some_and(|f| t - f.frame.t < FRAME_STEP - 1e-4)
+        {
+            return;
+        }
+        let world = self.tracker.world_at(capture, &VISION_FRAME);
+        let mut frame = ViewFrame::from_world("log", &world, VISION_FRAME, &self.params);
+        frame.t = t;
+        frame.referee = self.referee.clone();
+        let layers = self.layers.len().checked_sub(1);
+        let team = layers
+            .and_then(|i| self.layers[i].team)
+            .unwrap_or(TeamColor::Blue);
+        let positive = self
+            .blue_positive
+            .is_some_and(|b| b == (team == TeamColor::Blue));
+        frame.our_goal_x = if positive { 1.0 } else { -1.0 };
+        self.frames.push(Stored { frame, layers });
+    }
+}
+
+impl Recording {
+    /// Reads the log at `path` (plain or .gz). `config` gives the tracker's settings and the
+    /// ball model. Messages that do not decode are counted and skipped.
+    pub fn load(path: &Path, config: &Config) -> anyhow::Result<Self> {
+        let reader =
+            LogReader::open(path).with_context(|| format!("cannot open log {}", path.display()))?;
+        let mut loader = Loader::new(config);
+        for rec in reader {
+            let rec = rec.with_context(|| format!("in log {}", path.display()))?;
+            loader.message(rec.kind, &rec.payload, rec.t_ns as f64 * 1e-9);
+        }
+        loader.emit();
+        if loader.frames.is_empty() {
+            anyhow::bail!("{}: no vision frames to show", path.display());
+        }
+        loader.events.sort_by(|a, b| a.t.total_cmp(&b.t));
+        Ok(Self {
+            name: path
+                .file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+            start: loader.start.unwrap_or(0.0),
+            frames: loader.frames,
+            layers: loader.layers,
+            events: loader.events,
+            bad_messages: loader.bad,
+        })
+    }
+
+    /// Seconds from the log's start to its last frame.
+    pub fn duration(&self) -> f64 {
+        self.frames
+            .last()
+            .map_or(0.0, |f| (f.frame.t - self.start).max(0.0))
+    }
+
+    pub fn len(&self) -> usize {
+        self.frames.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.frames.is_empty()
+    }
+
+    /// The frame shown at `position` seconds since the start: the last one not after it.
+    pub fn index_at(&self, position: f64) -> usize {
+        let t = self.start + position;
+        self.frames
+            .partition_point(|f| f.frame.t <= t + 1e-9)
+            .saturating_sub(1)
+    }
+
+    /// The frame at `index` with its AI layers.
+    pub fn frame(&self, index: usize) -> ViewFrame {
+        let Some(stored) = self
+            .frames
+            .get(index.min(self.frames.len().saturating_sub(1)))
+        else {
+            return ViewFrame::default();
+        };
+        let mut frame = stored.frame.clone();
+        frame.ai = stored.layers.map(|i| (*self.layers[i]).clone());
+        frame.stat("log", &self.name);
+        frame.stat("frame", format!("{} / {}", index + 1, self.frames.len()));
+        frame
+    }
+
+    /// The first message a page gets: what the log is and its timeline.
+    pub fn hello(&self) -> String {
+        serde_json::json!({
+            "type": "hello",
+            "mode": "log",
+            "name": self.name,
+            "duration": self.duration(),
+            "events": self.events,
+        })
+        .to_string()
+    }
+
+    /// The WebSocket message of frame `index` at this playback state.
+    pub fn frame_message(&self, index: usize, playback: &Playback) -> String {
+        let frame = serde_json::to_string(&self.frame(index)).unwrap_or_else(|_| "null".into());
+        let playback = serde_json::to_string(playback).unwrap_or_else(|_| "null".into());
+        format!(r#"{{"type":"frame","playback":{playback},"frame":{frame}}}"#)
+    }
+}
+
+impl RefereeMemory {
+    /// Adds to the timeline what changed since the last referee message.
+    fn note(
+        &mut self,
+        view: &RefereeView,
+        r: &crate::proto::Referee,
+        t: f64,
+        events: &mut Vec<TimelineEvent>,
+    ) {
+        if self.command.as_deref() != Some(view.command.as_str()) {
+            events.push(TimelineEvent {
+                t,
+                kind: "command",
+                label: view.command.clone(),
+            });
+            self.command = Some(view.command.clone());
+        }
+        let score = (view.blue_score, view.yellow_score);
+        if score.0 > self.score.0 || score.1 > self.score.1 {
+            let by = if score.0 > self.score.0 {
+                &view.blue
+            } else {
+                &view.yellow
+            };
+            events.push(TimelineEvent {
+                t,
+                kind: "goal",
+                label: format!("goal {by}: {} : {}", score.0, score.1),
+            });
+        }
+        self.score = score;
+        let fouls = (
+            r.blue.foul_counter.unwrap_or(0),
+            r.yellow.foul_counter.unwrap_or(0),
+        );
+        for (now, before, team) in [
+            (fouls.0, self.fouls.0, &view.blue),
+            (fouls.1, self.fouls.1, &view.yellow),
+        ] {
+            if now > before {
+                events.push(TimelineEvent {
+                    t,
+                    kind: "foul",
+                    label: format!("foul by {team} ({now})"),
+                });
+            }
+        }
+        self.fouls = fouls;
+    }
+}
+
+/// One page's place in the log.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Playback {
+    /// Seconds since the log's start.
+    #[serde(rename = "t")]
+    pub position: f64,
+    pub playing: bool,
+    pub speed: f64,
+    pub duration: f64,
+}
+
+impl Playback {
+    pub fn new(duration: f64) -> Self {
+        Self {
+            position: 0.0,
+            playing: true,
+            speed: 1.0,
+            duration,
+        }
+    }
+
+    /// Moves on by `dt` wall-clock seconds while playing; stops at the end.
+    pub fn advance(&mut self, dt: f64) {
+        if !self.playing {
+            return;
+        }
+        self.position = (self.position + dt * self.speed).min(self.duration);
+        if self.position >= self.duration {
+            self.playing = false;
+        }
+    }
+
+    pub fn apply(&mut self, m: &ClientMessage) {
+        match *m {
+            ClientMessage::Play => {
+                if self.position >= self.duration {
+                    self.position = 0.0;
+                }
+                self.playing = true;
+            }
+            ClientMessage::Pause => self.playing = false,
+            ClientMessage::Seek { t } => self.position = t.clamp(0.0, self.duration),
+            ClientMessage::Speed { value } => self.speed = value,
+            ClientMessage::Ping => {}
+        }
+    }
+}
+
+/// `tikitaka view FILE`: loads the log and serves the player until Ctrl-C.
+pub fn serve(path: &Path, config: &Config) -> anyhow::Result<()> {
+    let recording = Arc::new(Recording::load(path, config)?);
+    eprintln!(
+        "{}: {} frames, {:.1} s, {} timeline events ({} goals), {} messages skipped",
+        path.display(),
+        recording.len(),
+        recording.duration(),
+        recording.events.len(),
+        recording.events.iter().filter(|e| e.kind == "goal").count(),
+        recording.bad_messages
+    );
+    let addr = config.view.addr;
+    let source = super::server::Source::Log {
+        recording,
+        rate_hz: config.view.rate_hz,
+    };
+    let bound = super::server::spawn(addr, source).with_context(|| {
+        format!("cannot listen on {addr} (choose another with --view ADDR:PORT)")
+    })?;
+    eprintln!("log player on http://{bound}/ (Ctrl-C ends it)");
+    loop {
+        std::thread::park();
+    }
+}
