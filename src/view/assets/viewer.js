@@ -430,6 +430,7 @@ window.addEventListener('keydown', (e) => {
   if (e.key === 'ArrowLeft') api.seek(Math.max(0, state.playback.t - 5));
 });
 window.addEventListener('resize', resize);
+if (window.ResizeObserver) new ResizeObserver(resize).observe(document.getElementById('stage-box'));
 resize();
 drawScale();
 connect();
