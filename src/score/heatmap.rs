@@ -1,7 +1,7 @@
 //! The paper's Fig. 6: the score of each best interception point over the field. Every CACOP
 //! of the sweep puts its score on the cell of its interception point (a cell keeps its best),
-//! coloured from blue (low) to red (high); our robots are drawn dark blue, opponents yellow,
-//! the ball orange. No text (the bitmap backend has no font without system font libraries).
+//! coloured on the web viewer's score scale (`view::style`) with the field's markings and a
+//! legend; our robots blue, opponents yellow, the ball orange.
 
 use super::{FeatureVec, Scorer};
 use crate::geometry::Field;
@@ -32,23 +32,18 @@ pub fn grid(
     cells
 }
 
-/// Blue (t = 0) → red (t = 1) through white-ish purple.
-fn colour(t: f32) -> plotters::style::RGBColor {
-    let t = t.clamp(0.0, 1.0);
-    plotters::style::RGBColor(
-        (255.0 * t) as u8,
-        (40.0 + 60.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
-        (255.0 * (1.0 - t)) as u8,
-    )
-}
-
-/// Draws the heatmap of `scorer` over the sweep's `cacops` in `world` into `out` (PNG).
+/// Draws the heatmap of `scorer` over the sweep's `cacops` in `world` into `out` (PNG): the
+/// field with its markings, each cell in the score scale the web viewer uses (rescaled over
+/// this set: 0 = its worst, 1 = its best), the robots and the ball, a title and the scale.
 pub fn draw(
     world: &World,
     cacops: &[Cacop],
     scorer: &mut dyn Scorer,
     out: &Path,
 ) -> anyhow::Result<()> {
+    use crate::view::style::{BALL, BLUE, YELLOW, score_rgb};
+    use crate::viz::field::{FieldPixels, draw_marks, draw_score_scale, rgb};
+    use crate::viz::text;
     use plotters::prelude::*;
     let feats: Vec<FeatureVec> = cacops.iter().map(|c| c.features.to_array()).collect();
     let scores = scorer.score_batch(&feats);
@@ -61,70 +56,73 @@ pub fn draw(
         .fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), &v| {
             (l.min(v), h.max(v))
         });
-    let scale = 8i32;
-    let (w, h) = (cols as i32 * scale, rows as i32 * scale);
+    let cell = 8i32;
+    let margin = 36i32;
+    let legend = 56i32;
+    let (fw, fh) = (cols as i32 * cell, rows as i32 * cell);
+    let (w, h) = (fw + 2 * margin, fh + 2 * margin + legend);
     let root = BitMapBackend::new(out, (w as u32, h as u32)).into_drawing_area();
     let err = |e: String| anyhow::anyhow!("cannot draw {}: {e}", out.display());
-    root.fill(&RGBColor(30, 110, 30))
+    root.fill(&RGBColor(27, 31, 36))
         .map_err(|e| err(e.to_string()))?;
+    root.draw(&Rectangle::new(
+        [
+            (margin / 2, margin / 2),
+            (w - margin / 2, margin + fh + margin / 2),
+        ],
+        RGBColor(46, 107, 52).filled(),
+    ))
+    .map_err(|e| err(e.to_string()))?;
     for j in 0..rows {
         for i in 0..cols {
             if let Some(v) = cells[j * cols + i] {
                 let t = if hi > lo { (v - lo) / (hi - lo) } else { 1.0 };
                 // Row 0 is −y: draw it at the bottom.
-                let (x0, y0) = (i as i32 * scale, (rows - 1 - j) as i32 * scale);
+                let (x0, y0) = (
+                    margin + i as i32 * cell,
+                    margin + (rows - 1 - j) as i32 * cell,
+                );
                 root.draw(&Rectangle::new(
-                    [(x0, y0), (x0 + scale, y0 + scale)],
-                    colour(t).filled(),
+                    [(x0, y0), (x0 + cell, y0 + cell)],
+                    rgb(score_rgb(t)).filled(),
                 ))
                 .map_err(|e| err(e.to_string()))?;
             }
         }
     }
-    let px = |x: f32, y: f32| {
-        (
-            ((x + f.half_length) / (2.0 * f.half_length) * w as f32) as i32,
-            ((f.half_width - y) / (2.0 * f.half_width) * h as f32) as i32,
-        )
+    let to = FieldPixels {
+        px_per_m: fw as f64 / (2.0 * f.half_length as f64),
+        centre: (margin + fw / 2, margin + fh / 2),
     };
-    let r = (0.09 / (2.0 * f.half_length) * w as f32).max(3.0) as i32;
-    let line = |a: (f32, f32), b: (f32, f32)| {
-        PathElement::new(vec![px(a.0, a.1), px(b.0, b.1)], WHITE.stroke_width(2))
-    };
-    let (hl, hw) = (f.half_length, f.half_width);
-    for (a, b) in [
-        ((-hl, -hw), (hl, -hw)),
-        ((hl, -hw), (hl, hw)),
-        ((hl, hw), (-hl, hw)),
-        ((-hl, hw), (-hl, -hw)),
-        ((0.0, -hw), (0.0, hw)),
-    ] {
-        root.draw(&line(a, b)).map_err(|e| err(e.to_string()))?;
-    }
-    for robot in &world.ours {
-        root.draw(&Circle::new(
-            px(robot.pos.x, robot.pos.y),
-            r,
-            RGBColor(0, 0, 120).filled(),
-        ))
-        .map_err(|e| err(e.to_string()))?;
-    }
-    for robot in &world.theirs {
-        root.draw(&Circle::new(
-            px(robot.pos.x, robot.pos.y),
-            r,
-            RGBColor(240, 220, 0).filled(),
-        ))
-        .map_err(|e| err(e.to_string()))?;
+    draw_marks(&root, f, &to).map_err(|e| err(e.to_string()))?;
+    let px = |p: crate::geometry::Vec2| to.px(p);
+    let r = (0.09 * to.px_per_m).max(3.0) as i32;
+    for (robots, colour) in [(&world.ours, BLUE), (&world.theirs, YELLOW)] {
+        for robot in robots.iter() {
+            root.draw(&Circle::new(px(robot.pos), r, rgb(colour).filled()))
+                .map_err(|e| err(e.to_string()))?;
+            root.draw(&Circle::new(px(robot.pos), r, BLACK.stroke_width(1)))
+                .map_err(|e| err(e.to_string()))?;
+        }
     }
     if let Some(b) = world.ball {
-        root.draw(&Circle::new(
-            px(b.pos.x, b.pos.y),
-            (r / 2).max(2),
-            RGBColor(255, 140, 0).filled(),
-        ))
-        .map_err(|e| err(e.to_string()))?;
+        root.draw(&Circle::new(px(b.pos), (r / 2).max(3), rgb(BALL).filled()))
+            .map_err(|e| err(e.to_string()))?;
     }
+    let title = format!(
+        "pass score of the best interception point per cell ({}, {} CACOPs); blue: ours, yellow: theirs",
+        scorer.name(),
+        cacops.len()
+    );
+    text::label(&root, &title, (margin, 6), 1, &WHITE).map_err(|e| err(e.to_string()))?;
+    let y = margin + fh + margin / 2 + 14;
+    draw_score_scale(
+        &root,
+        (margin, y),
+        fw.min(480),
+        "score of the cell's best pass",
+    )
+    .map_err(|e| err(e.to_string()))?;
     root.present().map_err(|e| err(e.to_string()))?;
     Ok(())
 }

@@ -44,7 +44,7 @@ pub struct ViewFrame {
 }
 
 /// Field geometry (m), from the geometry packet where one came.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FieldView {
     pub length: f32,
     pub width: f32,
@@ -54,6 +54,8 @@ pub struct FieldView {
     pub defense_width: f32,
     pub boundary: f32,
     pub center_radius: f32,
+    /// The markings to draw (computed from the above by `style::FieldMarks`).
+    pub marks: super::style::FieldMarks,
 }
 
 impl Default for FieldView {
@@ -64,7 +66,7 @@ impl Default for FieldView {
 
 impl From<&Field> for FieldView {
     fn from(f: &Field) -> Self {
-        Self {
+        let mut view = Self {
             length: 2.0 * f.half_length,
             width: 2.0 * f.half_width,
             goal_width: f.goal_width,
@@ -73,7 +75,10 @@ impl From<&Field> for FieldView {
             defense_width: f.defense_width,
             boundary: f.boundary_width,
             center_radius: f.center_circle_radius,
-        }
+            marks: Default::default(),
+        };
+        view.marks = super::style::FieldMarks::of(&view);
+        view
     }
 }
 

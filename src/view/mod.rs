@@ -5,6 +5,7 @@
 //! - `frame`: what one picture holds (JSON over the WebSocket, and the AI layers in our logs).
 //! - `server`: the HTTP/WebSocket server on its own thread; the page's files are embedded.
 //! - `player`: a log loaded into frames and a timeline (goals, fouls, kicks, commands).
+//! - `style`: the field's markings and the score's colour scale, for the page and the PNGs.
 //!
 //! A program publishes through a [`Viewer`]: building and serializing a frame happens only while
 //! a page is connected, at most `view.rate_hz` times a second, and never waits for the page.
@@ -12,6 +13,7 @@
 pub mod frame;
 pub mod player;
 pub mod server;
+pub mod style;
 
 pub use frame::ViewFrame;
 

@@ -258,6 +258,7 @@ impl Recording {
             "name": self.name,
             "duration": self.duration(),
             "events": self.events,
+            "style": super::style::page_style(),
         })
         .to_string()
     }

@@ -220,7 +220,12 @@ async fn live_client(
     watchers: Arc<AtomicUsize>,
 ) {
     let _watching = Watching::new(watchers);
-    let hello = r#"{"type":"hello","mode":"live"}"#;
+    let hello = serde_json::json!({
+        "type": "hello",
+        "mode": "live",
+        "style": super::style::page_style(),
+    })
+    .to_string();
     if socket.send(Message::Text(hello.into())).await.is_err() {
         return;
     }

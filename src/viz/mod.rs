@@ -2,6 +2,7 @@
 //! from the bitmap font in [`text`]).
 
 pub mod feasible;
+pub mod field;
 pub mod heatmap;
 pub mod summary;
 pub mod text;

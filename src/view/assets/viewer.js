@@ -7,8 +7,9 @@ const COLORS = {
   grass: '#2e6b34', line: '#f2f2f2', blue: '#2f7bff', yellow: '#ffd400', ball: '#ff8a00',
   decision: '#ff3df2', target: '#e8e8e8', designated: '#00e5ff',
 };
-// Viridis, five stops: the feasible set's score 0 (worst) … 1 (best).
-const SCALE = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
+// The feasible set's score 0 (worst) … 1 (best); the server sends its scale (view::style) in
+// its first message, so the page and the PNG figures colour alike.
+let SCALE = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
 const ROBOT_RADIUS = 0.09;
 const BALL_RADIUS = 0.0215;
 
@@ -81,10 +82,6 @@ function line(points, color, width, dash) {
   ctx.setLineDash([]);
 }
 
-function rect(x0, y0, x1, y1, color, width) {
-  line([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]], color, width);
-}
-
 function arrow(from, to, color, width) {
   line([from, to], color, width);
   const [ax, ay] = toCanvas(from[0], from[1]);
@@ -109,21 +106,16 @@ function drawField(f) {
   const [x1, y1] = toCanvas(hl + b, -hw - b);
   ctx.fillStyle = COLORS.grass;
   ctx.fillRect(Math.min(x0, x1), Math.min(y0, y1), Math.abs(x1 - x0), Math.abs(y1 - y0));
-  const lw = 1.5;
-  rect(-hl, -hw, hl, hw, COLORS.line, lw);
-  line([[0, -hw], [0, hw]], COLORS.line, lw);
+  // The markings come computed from the geometry (view::style::FieldMarks).
+  const marks = f.marks;
+  for (const l of marks.lines) line(l, COLORS.line, 1.5);
+  for (const g of marks.goals) line(g, '#101010', 3);
   ctx.beginPath();
   const [cx, cy] = toCanvas(0, 0);
-  ctx.arc(cx, cy, f.center_radius * state.view.scale, 0, 2 * Math.PI);
+  ctx.arc(cx, cy, marks.center_radius * state.view.scale, 0, 2 * Math.PI);
   ctx.strokeStyle = COLORS.line;
-  ctx.lineWidth = lw;
+  ctx.lineWidth = 1.5;
   ctx.stroke();
-  for (const s of [-1, 1]) {
-    const gx = s * hl;
-    rect(gx, -f.defense_width / 2, gx - s * f.defense_depth, f.defense_width / 2, COLORS.line, lw);
-    line([[gx, -f.goal_width / 2], [gx + s * f.goal_depth, -f.goal_width / 2],
-      [gx + s * f.goal_depth, f.goal_width / 2], [gx, f.goal_width / 2]], '#101010', 3);
-  }
   state.drawn.field = true;
 }
 
@@ -380,6 +372,14 @@ function connect() {
     try { m = JSON.parse(e.data); } catch (_) { return; }
     if (m.type === 'hello') {
       state.hello = m;
+      if (m.style) {
+        const rgb = (c) => `rgb(${c[0]},${c[1]},${c[2]})`;
+        SCALE = m.style.scale;
+        COLORS.blue = rgb(m.style.blue);
+        COLORS.yellow = rgb(m.style.yellow);
+        COLORS.ball = rgb(m.style.ball);
+        drawScale();
+      }
       state.mode = m.mode;
       document.getElementById('player').hidden = m.mode !== 'log';
       if (m.mode === 'log') { showEvents(m.events || []); resize(); }
