@@ -102,7 +102,7 @@ async fn a_malformed_message_closes_only_its_page() {
             "{hello:?}"
         );
     }
-    viewer.publish(&frame(1.0));
+    viewer.publish(frame(1.0));
     for ws in [&mut bad, &mut good] {
         let m = ws.next().await.unwrap().unwrap();
         assert_eq!(frame_time(&m), Some(1.0), "{m:?}");
@@ -122,7 +122,7 @@ async fn a_malformed_message_closes_only_its_page() {
     .await
     .expect("the server closes the page that sent garbage");
     assert!(closed.is_some_and(|f| u16::from(f.code) == 1008));
-    viewer.publish(&frame(2.0));
+    viewer.publish(frame(2.0));
     let m = tokio::time::timeout(Duration::from_secs(5), good.next())
         .await
         .expect("the other page still gets frames")
@@ -140,7 +140,7 @@ async fn a_slow_page_gets_the_newest_frame_not_a_backlog() {
     let _hello = ws.next().await.unwrap().unwrap();
     // The page reads nothing while the program publishes a thousand frames.
     for i in 0..1000 {
-        viewer.publish(&frame(i as f64));
+        viewer.publish(frame(i as f64));
     }
     tokio::time::sleep(Duration::from_millis(200)).await;
     let mut seen = Vec::new();

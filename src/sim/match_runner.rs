@@ -514,7 +514,7 @@ impl<W: Write> MatchRunner<W> {
             f.ai = shown.map(|s| s.1);
             f.stat("blue", self.players[0].ai.name());
             f.stat("yellow", self.players[1].ai.name());
-            v.publish(&f);
+            v.publish(f);
         }
         Ok(())
     }

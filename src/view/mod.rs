@@ -28,9 +28,36 @@ use tokio::sync::watch;
 /// referee messages. The league's tools skip message types they do not know.
 pub const AI_LAYERS_MESSAGE_TYPE: i32 = 1000;
 
+/// A frame handed to the pages, serialized on the viewer's thread by the first page that sends
+/// it (the program's tick only builds it).
+#[derive(Default)]
+pub struct Published {
+    frame: Option<ViewFrame>,
+    message: std::sync::OnceLock<Arc<str>>,
+}
+
+impl Published {
+    /// The WebSocket message (`None` before the first frame).
+    pub fn message(&self) -> Option<Arc<str>> {
+        let frame = self.frame.as_ref()?;
+        Some(
+            self.message
+                .get_or_init(|| match frame_message(frame) {
+                    Ok(m) => Arc::from(m),
+                    Err(e) => {
+                        tracing::debug!("viewer: frame not serialized: {e}");
+                        Arc::from("")
+                    }
+                })
+                .clone(),
+        )
+        .filter(|m| !m.is_empty())
+    }
+}
+
 /// The live side of the viewer: the program hands it frames, the server's pages get the newest.
 pub struct Viewer {
-    frames: watch::Sender<Arc<str>>,
+    frames: watch::Sender<Arc<Published>>,
     watchers: Arc<AtomicUsize>,
     addr: SocketAddr,
     min_interval: Duration,
@@ -45,7 +72,7 @@ impl Viewer {
             return None;
         }
         let addr = config.addr;
-        let (tx, rx) = watch::channel::<Arc<str>>(Arc::from(""));
+        let (tx, rx) = watch::channel(Arc::new(Published::default()));
         let watchers = Arc::new(AtomicUsize::new(0));
         let source = server::Source::Live {
             frames: rx,
@@ -87,20 +114,18 @@ impl Viewer {
         if let Some(v) = viewer.as_mut()
             && v.due()
         {
-            let frame = make();
-            v.publish(&frame);
+            v.publish(make());
         }
     }
 
-    /// Hands a frame to the pages (replacing one they have not taken yet).
-    pub fn publish(&mut self, frame: &ViewFrame) {
+    /// Hands a frame to the pages (replacing one they have not taken yet). It is serialized
+    /// later, on the viewer's thread.
+    pub fn publish(&mut self, frame: ViewFrame) {
         self.last = Some(Instant::now());
-        match frame_message(frame) {
-            Ok(message) => {
-                self.frames.send_replace(Arc::from(message));
-            }
-            Err(e) => tracing::debug!("viewer: frame not serialized: {e}"),
-        }
+        self.frames.send_replace(Arc::new(Published {
+            frame: Some(frame),
+            message: std::sync::OnceLock::new(),
+        }));
     }
 }
 

@@ -4,7 +4,8 @@
 //! It runs on its own thread with its own small tokio runtime, so a program without tokio
 //! (`sim`, `match --realtime`) can serve it and a busy team loop never waits for it: the loop
 //! only replaces the newest frame in a `watch` channel; each client sends the newest frame
-//! whenever its socket is ready, so a slow page gets fewer frames and nobody else notices.
+//! whenever its socket is ready (the first to send it serializes it, here, not in the loop), so
+//! a slow page gets fewer frames and nobody else notices.
 
 use super::player::{Playback, Recording};
 use axum::Router;
@@ -28,9 +29,9 @@ const VIEWER_CSS: &str = include_str!("assets/viewer.css");
 /// Where a page's frames come from.
 #[derive(Clone)]
 pub enum Source {
-    /// The newest frame of a running program (already serialized message).
+    /// The newest frame of a running program.
     Live {
-        frames: watch::Receiver<Arc<str>>,
+        frames: watch::Receiver<Arc<super::Published>>,
         /// Pages connected now: the program builds frames only while one watches.
         watchers: Arc<AtomicUsize>,
     },
@@ -216,7 +217,7 @@ fn read(msg: Option<Result<Message, axum::Error>>) -> Result<Option<ClientMessag
 
 async fn live_client(
     mut socket: WebSocket,
-    mut frames: watch::Receiver<Arc<str>>,
+    mut frames: watch::Receiver<Arc<super::Published>>,
     watchers: Arc<AtomicUsize>,
 ) {
     let _watching = Watching::new(watchers);
@@ -236,11 +237,11 @@ async fn live_client(
                 if changed.is_err() {
                     return;
                 }
-                let frame = frames.borrow_and_update().clone();
-                if frame.is_empty() {
+                let published = frames.borrow_and_update().clone();
+                let Some(message) = published.message() else {
                     continue;
-                }
-                if socket.send(Message::Text(frame.as_ref().into())).await.is_err() {
+                };
+                if socket.send(Message::Text(message.as_ref().into())).await.is_err() {
                     return;
                 }
             }
