@@ -395,3 +395,133 @@ pub fn serve(path: &Path, config: &Config) -> anyhow::Result<()> {
         std::thread::park();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::logfile::LogWriter;
+    use crate::sim::match_runner::{MatchRunner, Recorder};
+
+    #[test]
+    fn a_page_may_send_only_the_players_controls() {
+        assert_eq!(ClientMessage::parse(r#"{"cmd":"play"}"#), Ok(ClientMessage::Play));
+        assert_eq!(
+            ClientMessage::parse(r#"{"cmd":"seek","t":12.5}"#),
+            Ok(ClientMessage::Seek { t: 12.5 })
+        );
+        assert_eq!(
+            ClientMessage::parse(r#"{"cmd":"speed","value":8}"#),
+            Ok(ClientMessage::Speed { value: 8.0 })
+        );
+        for bad in [
+            r#"{"cmd":"speed","value":9}"#,
+            r#"{"cmd":"speed","value":0.1}"#,
+            r#"{"cmd":"seek"}"#,
+            r#"{"cmd":"seek","t":"soon"}"#,
+            r#"{"cmd":"quit"}"#,
+            r#"{"cmd":"seek","t":1,"at":2}"#,
+            "not json",
+            "",
+        ] {
+            assert!(ClientMessage::parse(bad).is_err(), "{bad} was accepted");
+        }
+    }
+
+    #[test]
+    fn playback_moves_at_its_speed_and_stops_at_the_end() {
+        let mut p = Playback::new(10.0);
+        p.advance(1.0);
+        assert_eq!(p.position, 1.0);
+        p.apply(&ClientMessage::Speed { value: 4.0 });
+        p.advance(1.0);
+        assert_eq!(p.position, 5.0);
+        p.apply(&ClientMessage::Pause);
+        p.advance(1.0);
+        assert_eq!(p.position, 5.0);
+        p.apply(&ClientMessage::Seek { t: 99.0 });
+        assert_eq!(p.position, 10.0, "a seek stays inside the log");
+        p.apply(&ClientMessage::Play);
+        assert_eq!(p.position, 0.0, "play at the end starts again");
+        p.advance(5.0);
+        assert!(!p.playing && p.position == 10.0, "{p:?}");
+        p.apply(&ClientMessage::Seek { t: -3.0 });
+        assert_eq!(p.position, 0.0);
+    }
+
+    /// A match against idle robots, recorded with our AI's layers, read back by the player.
+    #[test]
+    fn a_recorded_match_plays_back_with_goals_and_ai_layers() {
+        let mut config = Config::builtin().unwrap();
+        config.pass.backend = crate::config::SweepBackend::Cpu;
+        config.sim.referee.half_seconds = 20.0;
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("m.log");
+        let blue = crate::sim::team::create("ai", TeamColor::Blue, &config).unwrap();
+        let yellow = crate::sim::team::create("idle", TeamColor::Yellow, &config).unwrap();
+        let writer = LogWriter::create(&path, true).unwrap();
+        let mut runner = MatchRunner::new(&config, 1, blue, yellow).with_recorder(
+            &config,
+            1,
+            Recorder::new(writer).with_layers_rate(10.0),
+        );
+        let report = runner.run(60.0, false).unwrap();
+        runner.take_recorder().unwrap().finish().unwrap().close().unwrap();
+        assert!(report.blue.goals >= 1, "a goal to find: {:?}", report.blue);
+
+        let rec = Recording::load(&path, &config).unwrap();
+        assert_eq!(rec.bad_messages, 0);
+        assert!((rec.duration() - report.sim_seconds).abs() < 0.5);
+        // About one frame per vision frame (60 Hz).
+        assert!(rec.len() as f64 > 50.0 * rec.duration(), "{} frames", rec.len());
+        let goals: Vec<_> = rec.events.iter().filter(|e| e.kind == "goal").collect();
+        assert_eq!(goals.len(), report.blue.goals as usize, "{goals:?}");
+        assert!(rec.events.iter().any(|e| e.kind == "kick"));
+        assert!(
+            rec.events
+                .iter()
+                .any(|e| e.kind == "command" && e.label == "NORMAL_START")
+        );
+        // A second after the first goal: the score has changed and our layers are shown.
+        let after = rec.frame(rec.index_at(goals[0].t + 1.0));
+        let referee = after.referee.expect("the referee's state");
+        assert_eq!((referee.blue_score, referee.yellow_score), (1, 0));
+        let ai = after.ai.expect("the AI's layers");
+        assert_eq!(ai.team, Some(TeamColor::Blue));
+        assert_eq!(ai.robots.len(), after.robots.iter().filter(|r| r.team == TeamColor::Blue).count());
+        // Before the goal the score was 0 : 0.
+        let before = rec.frame(rec.index_at(goals[0].t - 1.0));
+        assert_eq!(before.referee.map(|r| r.blue_score), Some(0));
+    }
+
+    #[test]
+    fn a_broken_layers_message_is_counted_and_skipped() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("broken.log");
+        let mut w = LogWriter::create(&path, false).unwrap();
+        let packet = crate::proto::SslWrapperPacket {
+            detection: Some(crate::proto::SslDetectionFrame {
+                t_capture: 1.0,
+                balls: vec![crate::proto::SslDetectionBall {
+                    confidence: 1.0,
+                    x: 100.0,
+                    y: 200.0,
+                    ..Default::default()
+                }],
+                ..Default::default()
+            }),
+            ..Default::default()
+        };
+        use prost::Message as _;
+        w.write(1_000_000_000, MessageType::Vision, &packet.encode_to_vec()).unwrap();
+        w.write(1_010_000_000, MessageType::Other(AI_LAYERS_MESSAGE_TYPE), b"{not json").unwrap();
+        w.write(1_020_000_000, MessageType::Vision, b"\xff\xff garbage").unwrap();
+        w.finish().unwrap().close().unwrap();
+        let rec = Recording::load(&path, &Config::builtin().unwrap()).unwrap();
+        assert_eq!(rec.bad_messages, 2);
+        assert_eq!(rec.len(), 1);
+        let f = rec.frame(0);
+        assert!(f.ai.is_none());
+        let ball = f.ball.expect("the ball");
+        assert!((ball.pos[0] - 0.1).abs() < 1e-3 && (ball.pos[1] - 0.2).abs() < 1e-3);
+    }
+}
