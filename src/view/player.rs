@@ -1,4 +1,4 @@
-//! The log player: an SSL log (plain or .gz) read once into frames at the vision rate and a
+//! The log player: an SSL log (plain or .gz, or one of the project's raw vision captures) read once into frames at the vision rate and a
 //! timeline of what happened (referee commands, goals, fouls, kicks), then played to each page
 //! on its own (play, pause, seek, ×0.25 … ×8).
 //!
@@ -11,8 +11,10 @@ use super::AI_LAYERS_MESSAGE_TYPE;
 use super::frame::{AiView, RefereeView, ViewFrame};
 use super::server::ClientMessage;
 use crate::config::{Config, TeamColor};
+use crate::io::capture::CaptureReader;
 use crate::io::decode::{decode_referee, decode_vision};
 use crate::io::logfile::{LogReader, MessageType};
+use crate::io::{FileFormat, sniff_format};
 use crate::world::{Frame, Tracker};
 use anyhow::Context as _;
 use serde::Serialize;
@@ -188,12 +190,27 @@ impl Recording {
     /// Reads the log at `path` (plain or .gz). `config` gives the tracker's settings and the
     /// ball model. Messages that do not decode are counted and skipped.
     pub fn load(path: &Path, config: &Config) -> anyhow::Result<Self> {
-        let reader =
-            LogReader::open(path).with_context(|| format!("cannot open log {}", path.display()))?;
         let mut loader = Loader::new(config);
-        for rec in reader {
-            let rec = rec.with_context(|| format!("in log {}", path.display()))?;
-            loader.message(rec.kind, &rec.payload, rec.t_ns as f64 * 1e-9);
+        let format =
+            sniff_format(path).with_context(|| format!("cannot read {}", path.display()))?;
+        match format {
+            FileFormat::SslLog => {
+                let reader = LogReader::open(path)
+                    .with_context(|| format!("cannot open log {}", path.display()))?;
+                for rec in reader {
+                    let rec = rec.with_context(|| format!("in log {}", path.display()))?;
+                    loader.message(rec.kind, &rec.payload, rec.t_ns as f64 * 1e-9);
+                }
+            }
+            // The project's raw vision captures (`tikitaka capture`): vision only.
+            FileFormat::RawCapture => {
+                let reader = CaptureReader::open(path)
+                    .with_context(|| format!("cannot open capture {}", path.display()))?;
+                for rec in reader {
+                    let rec = rec.with_context(|| format!("in capture {}", path.display()))?;
+                    loader.message(MessageType::Vision, &rec.payload, rec.t_ns as f64 * 1e-9);
+                }
+            }
         }
         loader.emit();
         if loader.frames.is_empty() {
@@ -404,7 +421,10 @@ mod tests {
 
     #[test]
     fn a_page_may_send_only_the_players_controls() {
-        assert_eq!(ClientMessage::parse(r#"{"cmd":"play"}"#), Ok(ClientMessage::Play));
+        assert_eq!(
+            ClientMessage::parse(r#"{"cmd":"play"}"#),
+            Ok(ClientMessage::Play)
+        );
         assert_eq!(
             ClientMessage::parse(r#"{"cmd":"seek","t":12.5}"#),
             Ok(ClientMessage::Seek { t: 12.5 })
@@ -465,14 +485,24 @@ mod tests {
             Recorder::new(writer).with_layers_rate(10.0),
         );
         let report = runner.run(60.0, false).unwrap();
-        runner.take_recorder().unwrap().finish().unwrap().close().unwrap();
+        runner
+            .take_recorder()
+            .unwrap()
+            .finish()
+            .unwrap()
+            .close()
+            .unwrap();
         assert!(report.blue.goals >= 1, "a goal to find: {:?}", report.blue);
 
         let rec = Recording::load(&path, &config).unwrap();
         assert_eq!(rec.bad_messages, 0);
         assert!((rec.duration() - report.sim_seconds).abs() < 0.5);
         // About one frame per vision frame (60 Hz).
-        assert!(rec.len() as f64 > 50.0 * rec.duration(), "{} frames", rec.len());
+        assert!(
+            rec.len() as f64 > 50.0 * rec.duration(),
+            "{} frames",
+            rec.len()
+        );
         let goals: Vec<_> = rec.events.iter().filter(|e| e.kind == "goal").collect();
         assert_eq!(goals.len(), report.blue.goals as usize, "{goals:?}");
         assert!(rec.events.iter().any(|e| e.kind == "kick"));
@@ -487,10 +517,37 @@ mod tests {
         assert_eq!((referee.blue_score, referee.yellow_score), (1, 0));
         let ai = after.ai.expect("the AI's layers");
         assert_eq!(ai.team, Some(TeamColor::Blue));
-        assert_eq!(ai.robots.len(), after.robots.iter().filter(|r| r.team == TeamColor::Blue).count());
+        assert_eq!(
+            ai.robots.len(),
+            after
+                .robots
+                .iter()
+                .filter(|r| r.team == TeamColor::Blue)
+                .count()
+        );
         // Before the goal the score was 0 : 0.
         let before = rec.frame(rec.index_at(goals[0].t - 1.0));
         assert_eq!(before.referee.map(|r| r.blue_score), Some(0));
+    }
+
+    /// A capture of grSim that no one in this project wrote: 11 v 11, geometry, 10 s.
+    #[test]
+    fn a_grsim_capture_plays_with_what_it_has() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/grsim/vision_10s.bin");
+        let rec = Recording::load(&path, &Config::builtin().unwrap()).unwrap();
+        assert_eq!(rec.bad_messages, 0);
+        assert!((rec.duration() - 10.0).abs() < 0.5, "{}", rec.duration());
+        let f = rec.frame(rec.len() / 2);
+        assert_eq!(f.robots.len(), 22);
+        assert!(f.ai.is_none() && f.referee.is_none());
+        assert_eq!(f.field.length, 12.0);
+        // Parked blue robots stand at y = 4.1 m.
+        assert!(
+            f.robots
+                .iter()
+                .filter(|r| r.team == TeamColor::Blue && r.id >= 3)
+                .all(|r| (r.pos[1] - 4.1).abs() < 0.02)
+        );
     }
 
     #[test]
@@ -512,9 +569,16 @@ mod tests {
             ..Default::default()
         };
         use prost::Message as _;
-        w.write(1_000_000_000, MessageType::Vision, &packet.encode_to_vec()).unwrap();
-        w.write(1_010_000_000, MessageType::Other(AI_LAYERS_MESSAGE_TYPE), b"{not json").unwrap();
-        w.write(1_020_000_000, MessageType::Vision, b"\xff\xff garbage").unwrap();
+        w.write(1_000_000_000, MessageType::Vision, &packet.encode_to_vec())
+            .unwrap();
+        w.write(
+            1_010_000_000,
+            MessageType::Other(AI_LAYERS_MESSAGE_TYPE),
+            b"{not json",
+        )
+        .unwrap();
+        w.write(1_020_000_000, MessageType::Vision, b"\xff\xff garbage")
+            .unwrap();
         w.finish().unwrap().close().unwrap();
         let rec = Recording::load(&path, &Config::builtin().unwrap()).unwrap();
         assert_eq!(rec.bad_messages, 2);
