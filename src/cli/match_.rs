@@ -127,7 +127,9 @@ pub fn run(args: &MatchArgs, config: &Config) -> anyhow::Result<()> {
     print!("{}", text(&report));
     if let Some(path) = &args.record {
         println!(
-            "match log: {} (SSL log format: `tikitaka log info`, `tikitaka track`, `tikitaka train offline` read it)",
+            "match log: {} (watch it: `tikitaka view {}`, then open the address it prints; \
+             `tikitaka log info`, `tikitaka track`, `tikitaka train offline` read it too)",
+            path.display(),
             path.display()
         );
     }
@@ -136,7 +138,10 @@ pub fn run(args: &MatchArgs, config: &Config) -> anyhow::Result<()> {
     }
     if args.record.is_none() && args.png.is_none() {
         println!(
-            "(--record FILE.log.gz keeps the match as an SSL log, --png FILE.png draws this summary)"
+            "(--record FILE.log.gz keeps the match as an SSL log that `tikitaka view FILE.log.gz` \
+             plays in a browser; --realtime shows it live at http://{}/; --png FILE.png draws \
+             this summary)",
+            config.view.addr
         );
     }
     Ok(())
