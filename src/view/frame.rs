@@ -239,7 +239,12 @@ impl ViewFrame {
                 pos: p2(pos),
                 z: round_mm(b.z),
                 vel: p2(vel),
-                path: roll_path(params, pos, vel, b.sliding),
+                // A ball in the air (a chip) does not roll yet: no roll to predict.
+                path: if b.z > 0.05 {
+                    Vec::new()
+                } else {
+                    roll_path(params, pos, vel, b.sliding)
+                },
             }
         });
         Self {
