@@ -7,6 +7,7 @@ use super::attack::Decision;
 use crate::command::RobotCommand;
 use crate::config::KickMode;
 use crate::geometry::Vec2;
+use crate::physics::Traj2d;
 use crate::view::frame::{AiView, DecisionView, FeasibleView, RoleView, kick_path};
 use crate::world::{Frame, World};
 
@@ -38,8 +39,8 @@ pub(super) struct Shown {
     pub time: f64,
     /// (leader, ball position, decision) when a leader decided this tick.
     pub decision: Option<(u32, Vec2, Decision)>,
-    /// (id, position, command) of every robot of ours commanded.
-    pub commands: Vec<(u32, Vec2, Vec2)>,
+    /// (id, position, velocity, commanded velocity) of every robot of ours commanded.
+    pub commands: Vec<(u32, Vec2, Vec2, Vec2)>,
 }
 
 impl Shown {
@@ -49,7 +50,7 @@ impl Shown {
         self.commands.extend(
             commands
                 .iter()
-                .filter_map(|c| world.our_robot(c.id).map(|r| (c.id, r.pos, c.vel))),
+                .filter_map(|c| world.our_robot(c.id).map(|r| (c.id, r.pos, r.vel, c.vel))),
         );
     }
 }
@@ -124,21 +125,25 @@ impl Team {
                     .collect()
             })
             .unwrap_or_default();
+        let (vmax, amax) = (self.config.robot.vel_max, self.config.robot.acc_max);
         let robots = shown
             .commands
             .iter()
-            .map(|(id, pos, vel)| {
+            .map(|(id, pos, vel, cmd_vel)| {
                 let (role, target) = self
                     .roles
                     .iter()
                     .find(|r| r.0 == *id)
                     .map_or(("—".to_string(), *pos), |r| (r.1.clone(), r.2));
-                let v = frame.vel_out(*vel);
+                let v = frame.vel_out(*cmd_vel);
                 RoleView {
                     id: *id,
                     role,
                     target: out(target),
-                    path: vec![out(*pos), out(target)],
+                    path: planned_path(*pos, *vel, target, vmax, amax)
+                        .into_iter()
+                        .map(out)
+                        .collect(),
                     cmd_vel: [v.x, v.y],
                 }
             })
@@ -156,6 +161,23 @@ impl Team {
             robots,
         }
     }
+}
+
+/// Points along the time-optimal (bang-bang) way from the robot's state to its target, as the
+/// motion planner starts it when nothing is in the way (round obstacles it detours).
+fn planned_path(pos: Vec2, vel: Vec2, target: Vec2, vmax: f32, amax: f32) -> Vec<Vec2> {
+    const POINTS: usize = 12;
+    if (target - pos).norm() < 0.02 {
+        return Vec::new();
+    }
+    let traj = Traj2d::plan(pos, vel, target, vmax, amax);
+    let d = traj.duration();
+    if !d.is_finite() {
+        return vec![pos, target];
+    }
+    (0..=POINTS)
+        .map(|i| traj.pos(d * i as f32 / POINTS as f32))
+        .collect()
 }
 
 /// `v` scaled to length 1 (+x for a zero vector).

@@ -201,8 +201,8 @@ pub struct RoleView {
     pub id: u32,
     pub role: String,
     pub target: P2,
-    /// Planned path: from the robot to its target (the motion planner's way round obstacles
-    /// starts along `cmd_vel`).
+    /// Planned path: the time-optimal way from the robot's state to its target (round an
+    /// obstacle the motion planner detours, starting along `cmd_vel`).
     pub path: Vec<P2>,
     /// The commanded velocity (m/s).
     pub cmd_vel: P2,
