@@ -62,6 +62,12 @@ pub struct Rung {
     pub possession: f64,
     pub fouls: [u64; 2],
     pub fouls_by_kind: BTreeMap<String, u64>,
+    /// Our / their kickoffs and free kicks taken, the seconds they took in all, the longest,
+    /// and those not taken within the referee's limit.
+    pub set_pieces: [u64; 2],
+    pub set_piece_seconds: [f64; 2],
+    pub set_piece_seconds_max: [f64; 2],
+    pub set_pieces_timed_out: [u64; 2],
 }
 
 impl Rung {
@@ -84,6 +90,11 @@ impl Rung {
             self.passes_attempted[i] += t.passes.attempted as u64;
             self.balls_out[i] += t.balls_out as u64;
             self.fouls[i] += t.fouls as u64;
+            self.set_pieces[i] += t.set_pieces as u64;
+            self.set_piece_seconds[i] += t.set_piece_seconds;
+            self.set_piece_seconds_max[i] =
+                self.set_piece_seconds_max[i].max(t.set_piece_seconds_max);
+            self.set_pieces_timed_out[i] += t.set_pieces_timed_out as u64;
         }
         for (i, n) in us.balls_lost.iter().enumerate() {
             self.balls_lost[i] += *n as u64;
@@ -211,6 +222,18 @@ pub fn run(a: &LadderArgs, config: &Config) -> anyhow::Result<()> {
             pm(g.balls_lost[2]),
             100.0 * g.ball_in_our_half,
             100.0 * g.possession
+        );
+        let mean = |i: usize| g.set_piece_seconds[i] / g.set_pieces[i].max(1) as f64;
+        println!(
+            "  set pieces taken {} : {} in {:.1} : {:.1} s on average (longest {:.1} : {:.1} s), not taken in time {} : {}",
+            g.set_pieces[0],
+            g.set_pieces[1],
+            mean(0),
+            mean(1),
+            g.set_piece_seconds_max[0],
+            g.set_piece_seconds_max[1],
+            g.set_pieces_timed_out[0],
+            g.set_pieces_timed_out[1]
         );
         println!(
             "  fouls {} : {}{}",

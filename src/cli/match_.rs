@@ -176,12 +176,26 @@ pub fn json(r: &MatchReport) -> serde_json::Value {
             "yellow": if play_time > 0.0 { r.yellow.ball_in_own_half_seconds / play_time } else { 0.0 },
         },
         "fouls": { "blue": fouls(&r.blue), "yellow": fouls(&r.yellow) },
+        "set_pieces": {
+            "blue": set_pieces(&r.blue),
+            "yellow": set_pieces(&r.yellow),
+        },
         "teams": { "blue": r.blue_ai, "yellow": r.yellow_ai },
         "referee_events": r.referee_events,
         "goals": r.goals,
         "sim_seconds": r.sim_seconds,
         "wall_seconds": r.wall_seconds,
         "speedup": r.speedup,
+    })
+}
+
+/// A team's kickoffs and free kicks: how many, how long from the command to the ball moving.
+fn set_pieces(t: &TeamFigures) -> serde_json::Value {
+    serde_json::json!({
+        "taken": t.set_pieces,
+        "mean_seconds": t.set_piece_seconds_mean(),
+        "max_seconds": t.set_piece_seconds_max,
+        "timed_out": t.set_pieces_timed_out,
     })
 }
 
@@ -226,7 +240,7 @@ fn text(r: &MatchReport) -> String {
             .map(|(k, n)| format!("{k} {n}"))
             .collect();
         s += &format!(
-            "{name:>6}: shots {} ({} on target, {} saved, {} blocked), passes {} completed / {} intercepted or lost, possession {:.0} %, fouls {}{}\n",
+            "{name:>6}: shots {} ({} on target, {} saved, {} blocked), passes {} completed / {} intercepted or lost, possession {:.0} %, set pieces {} in {:.1} s on average (longest {:.1} s{}), fouls {}{}\n",
             t.shots,
             t.shots_on_target,
             t.shots_saved,
@@ -234,6 +248,14 @@ fn text(r: &MatchReport) -> String {
             t.passes.completed,
             t.passes.attempted.saturating_sub(t.passes.completed),
             100.0 * t.possession_seconds / play_time,
+            t.set_pieces,
+            t.set_piece_seconds_mean(),
+            t.set_piece_seconds_max,
+            if t.set_pieces_timed_out > 0 {
+                format!(", {} not taken in time", t.set_pieces_timed_out)
+            } else {
+                String::new()
+            },
             t.fouls,
             if kinds.is_empty() {
                 String::new()

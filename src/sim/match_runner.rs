@@ -84,6 +84,24 @@ pub struct TeamFigures {
     pub ball_in_own_half_seconds: f64,
     /// Balls this team touched last before they left the field (goals not counted).
     pub balls_out: u32,
+    /// Kickoffs and free kicks this team took (the ball moved), and how long each took from
+    /// the referee's command: the sum and the longest (s).
+    pub set_pieces: u32,
+    pub set_piece_seconds: f64,
+    pub set_piece_seconds_max: f64,
+    /// Kickoffs and free kicks not taken within the referee's limit (then FORCE_START).
+    pub set_pieces_timed_out: u32,
+}
+
+impl TeamFigures {
+    /// Mean time (s) from a set piece's command to the ball moving; 0 without set pieces.
+    pub fn set_piece_seconds_mean(&self) -> f64 {
+        if self.set_pieces == 0 {
+            0.0
+        } else {
+            self.set_piece_seconds / self.set_pieces as f64
+        }
+    }
 }
 
 /// One touch of the ball, for the goal records.
@@ -433,12 +451,22 @@ impl<W: Write> MatchRunner<W> {
             self.stats.shot_in_flight = None;
         }
         for e in &self.gc.events[known..] {
-            if let RefEventKind::Goal { by } = e.kind {
-                self.stats.goals.push(GoalRecord {
+            match e.kind {
+                RefEventKind::Goal { by } => self.stats.goals.push(GoalRecord {
                     time: e.time,
                     by,
                     touches: self.stats.touches.iter().copied().collect(),
-                });
+                }),
+                RefEventKind::SetPieceTaken { team, seconds } => {
+                    let t = &mut self.stats.teams[team_index(team)];
+                    t.set_pieces += 1;
+                    t.set_piece_seconds += seconds as f64;
+                    t.set_piece_seconds_max = t.set_piece_seconds_max.max(seconds as f64);
+                }
+                RefEventKind::FreeKickTimeout { team } => {
+                    self.stats.teams[team_index(team)].set_pieces_timed_out += 1;
+                }
+                _ => {}
             }
         }
         for action in actions {

@@ -106,7 +106,15 @@ pub enum RefEventKind {
         target: Vec2,
     },
     NoProgress,
-    FreeKickTimeout,
+    /// `team`'s kickoff or free kick did not move the ball within `free_kick_seconds`.
+    FreeKickTimeout {
+        team: TeamColor,
+    },
+    /// `team` took its kickoff or free kick (the ball moved) this long after the command.
+    SetPieceTaken {
+        team: TeamColor,
+        seconds: f32,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -424,11 +432,15 @@ impl GameController {
             } => {
                 self.stop_fouls(world, Some(team));
                 if (ball - ball_at).norm() > BALL_MOVED {
+                    self.log(RefEventKind::SetPieceTaken {
+                        team,
+                        seconds: (self.time - since) as f32,
+                    });
                     self.set_piece_kicker = self.last_touch.filter(|(t, _)| *t == team);
                     self.ball_left_kicker = false;
                     self.start_running(ball);
                 } else if self.time - since >= self.cfg.free_kick_seconds as f64 {
-                    self.log(RefEventKind::FreeKickTimeout);
+                    self.log(RefEventKind::FreeKickTimeout { team });
                     self.stop(AfterStop::ForceStart);
                 }
                 self.in_play_checks(world, &mut actions);
