@@ -434,3 +434,50 @@ fn halves_half_time_side_swap_and_end() {
     );
     assert!(gc.blue_on_positive_half(), "sides swapped at half time");
 }
+
+#[test]
+fn a_set_piece_is_timed_from_its_command_to_the_ball_moving() {
+    let mut s = Script::new();
+    s.until(Command::NormalStart);
+    s.new_events();
+    // Blue waits 1.5 s, then kicks off.
+    s.run(1.5);
+    s.kick(
+        TeamColor::Blue,
+        1,
+        Vec2::new(-1.0, 0.3),
+        KickMode::Flat,
+        1.0,
+    );
+    s.run(0.5);
+    let taken: Vec<_> = s
+        .new_events()
+        .into_iter()
+        .filter_map(|e| match e {
+            RefEventKind::SetPieceTaken { team, seconds } => Some((team, seconds)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(taken.len(), 1, "{taken:?}");
+    assert_eq!(taken[0].0, TeamColor::Blue);
+    assert!((taken[0].1 - 1.5).abs() < 0.1, "{taken:?}");
+}
+
+#[test]
+fn a_set_piece_not_taken_in_time_is_the_kickers_timeout() {
+    let mut s = Script::new();
+    s.until(Command::NormalStart);
+    s.new_events();
+    s.until(Command::ForceStart);
+    let ev = s.new_events();
+    assert!(
+        ev.contains(&RefEventKind::FreeKickTimeout {
+            team: TeamColor::Blue
+        }),
+        "{ev:?}"
+    );
+    assert!(
+        !ev.iter()
+            .any(|e| matches!(e, RefEventKind::SetPieceTaken { .. }))
+    );
+}
