@@ -156,18 +156,42 @@ pub fn clearance(world: &World, leader: &Robot, ball: &Ball, config: &Config) ->
         world.field.half_length - 1.5,
         side * world.field.half_width * 0.5,
     );
-    let mut dir = (aim - from).normalize();
+    let mut angle = (aim - from).y.atan2((aim - from).x);
     let pressed = nearest.is_some_and(|n| (n.pos - from).norm() < PRESSED_WITHIN);
     let approach = from - leader.pos;
     if pressed && approach.norm() > 1e-3 {
         // Within 70° of straight up the field, as close as possible to the approach.
-        let a = approach.y.atan2(approach.x).clamp(-1.2, 1.2);
-        dir = Vec2::new(a.cos(), a.sin());
+        angle = approach.y.atan2(approach.x).clamp(-1.2, 1.2);
     }
-    Decision::Clear {
-        dir,
-        speed: config.kick.chip_max_speed.min(4.0),
-    }
+    let speed = config.kick.chip_max_speed.min(4.0);
+    let dir = stay_in_field(world, config, from, angle, speed);
+    Decision::Clear { dir, speed }
+}
+
+/// How far inside the lines (m) a cleared ball must come to rest: a ball sent out is a free
+/// kick for them.
+const CLEAR_IN_FIELD_MARGIN: f32 = 0.3;
+
+/// The direction nearest to `angle`, turned towards straight up the field in steps of about 6°,
+/// along which a chip of `speed` from `from` comes to rest inside the field; `angle` itself when
+/// none does (a ball in their corner: it goes out whatever we do).
+fn stay_in_field(world: &World, config: &Config, from: Vec2, angle: f32, speed: f32) -> Vec2 {
+    let params = config.ball_params();
+    let f = &world.field;
+    let (hl, hw) = (
+        f.half_length - CLEAR_IN_FIELD_MARGIN,
+        f.half_width - CLEAR_IN_FIELD_MARGIN,
+    );
+    let along = |a: f32| Vec2::new(a.cos(), a.sin());
+    let stays = |a: f32| {
+        let rest = crate::physics::ChipBall::kicked(&params, from, along(a), speed).stop_pos();
+        rest.x.abs() <= hl && rest.y.abs() <= hw
+    };
+    const STEPS: usize = 20;
+    (0..=STEPS)
+        .map(|i| angle * (1.0 - i as f32 / STEPS as f32))
+        .find(|a| stays(*a))
+        .map_or_else(|| along(angle), along)
 }
 
 /// The flat kick speed that makes the ball arrive at distance `d` with about `arrive` m/s

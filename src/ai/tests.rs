@@ -141,3 +141,30 @@ fn a_ball_at_an_opponent_in_our_half_is_played_away_first_time() {
         d => panic!("not played away first time: {d:?}"),
     }
 }
+
+/// Seed 101 vs press at 117 s: our robot 9, coming up the touch line side, cleared a pressed
+/// ball at 70° and chipped it over the touch line (a free kick for them). A clearance comes to
+/// rest inside the field, turned towards up the field as little as that takes.
+#[test]
+fn a_pressed_clearance_stays_in_the_field() {
+    let config = Config::default();
+    let mut w = World::empty(Field::default());
+    let ball = Ball::at_rest(Vec2::new(-2.39, 1.98));
+    w.ball = Some(ball);
+    // Ours approaches from below-left, so the first-time way is steeply towards +y.
+    let leader = Robot::at_rest(9, Vec2::new(-2.45, 1.82), 1.2);
+    w.ours.push(leader);
+    w.theirs.push(Robot::at_rest(3, Vec2::new(-2.0, 2.3), 0.0));
+    let Decision::Clear { dir, speed } = attack::clearance(&w, &leader, &ball, &config) else {
+        panic!("a clearance");
+    };
+    let rest =
+        crate::physics::ChipBall::kicked(&config.ball_params(), ball.pos, dir, speed).stop_pos();
+    let f = w.field;
+    assert!(
+        rest.x.abs() < f.half_length && rest.y.abs() < f.half_width,
+        "the clearance along {dir:?} rests at {rest:?}, outside the field"
+    );
+    // Still towards the approach's side, not straight up the field.
+    assert!(dir.y > 0.3, "{dir:?}");
+}

@@ -466,6 +466,15 @@ impl<W: Write> MatchRunner<W> {
                 RefEventKind::FreeKickTimeout { team } => {
                     self.stats.teams[team_index(team)].set_pieces_timed_out += 1;
                 }
+                RefEventKind::BallOut { line, last_touch } => tracing::debug!(
+                    "ball out t={:.2} over the {line:?} line at ({:.2},{:.2}), last touch {:?}",
+                    e.time,
+                    self.world.ball.pos.x,
+                    self.world.ball.pos.y,
+                    self.stats
+                        .last_touch
+                        .filter(|(t, _)| Some(*t) == last_touch)
+                ),
                 _ => {}
             }
         }
