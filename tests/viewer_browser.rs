@@ -9,10 +9,12 @@
 //! one line and passes, unless `TIKITAKA_REQUIRE_BROWSER=1` (CI installs it and sets that).
 //! Needs multicast on loopback like the other network tests.
 
+mod common;
+
 use base64::Engine as _;
 use futures_util::{SinkExt, StreamExt};
 use serde_json::{Value, json};
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -299,26 +301,11 @@ fn vision_positions(port: u16) -> Vec<(String, u32, [f32; 2])> {
     seen
 }
 
-fn ports_config(dir: &Path, base: u16) -> PathBuf {
-    let path = dir.join("ports.toml");
-    let mut f = std::fs::File::create(&path).unwrap();
-    writeln!(
-        f,
-        "[network]\ninterface = \"127.0.0.1\"\nvision_port = {v}\nreferee_port = {r}\n\
-         grsim_command_port = {c}\ngrsim_status_port_blue = {sb}\ngrsim_status_port_yellow = {sy}\n\
-         simulation_control_port = {s0}\nsimulation_blue_port = {s1}\nsimulation_yellow_port = {s2}\n\
-         [radio]\nbackend = \"grsim\"\n[pass]\nbackend = \"cpu\"\n",
-        v = base,
-        r = base + 1,
-        c = base + 2,
-        sb = base + 3,
-        sy = base + 4,
-        s0 = base + 5,
-        s1 = base + 6,
-        s2 = base + 7,
-    )
-    .unwrap();
-    path
+/// Ports of the test's own (`common::ports_config`), and our team's commands to the simulator.
+fn configs(dir: &Path, base: u16) -> [PathBuf; 2] {
+    let radio = dir.join("radio.toml");
+    std::fs::write(&radio, "[radio]\nbackend = \"grsim\"\n").unwrap();
+    [common::ports_config("viewer", base), radio]
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -327,11 +314,11 @@ async fn the_page_shows_the_simulator_and_our_team() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let config = ports_config(dir.path(), 44600);
-    let config = config.to_str().unwrap();
+    let [ports, radio] = configs(dir.path(), 44600);
+    let (ports, radio) = (ports.to_str().unwrap(), radio.to_str().unwrap());
     let _sim = Process(
         Command::new(EXE)
-            .args(["--config", config, "--view", "127.0.0.1:44690", "sim"])
+            .args(["--config", ports, "--view", "127.0.0.1:44690", "sim"])
             .args([
                 "--no-referee",
                 "--vision",
@@ -390,7 +377,8 @@ async fn the_page_shows_the_simulator_and_our_team() {
     // Our team against it: the page of `run` shows the AI's layers.
     let _run = Process(
         Command::new(EXE)
-            .args(["--config", config, "--view", "127.0.0.1:44691", "run"])
+            .args(["--config", ports, "--config", radio])
+            .args(["--view", "127.0.0.1:44691", "run"])
             .args(["--color", "blue", "--seconds", "80"])
             .env("RUST_LOG", "warn")
             .stdout(Stdio::null())

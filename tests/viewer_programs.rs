@@ -2,9 +2,10 @@
 //! truth, the referee and our AI's layers) and `referee` beside `sim --no-referee` (the tracked
 //! world and the packets it sends). Read over a WebSocket as a page would.
 
+mod common;
+
 use futures_util::StreamExt;
 use serde_json::Value;
-use std::io::Write;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use tokio_tungstenite::tungstenite::Message;
@@ -89,16 +90,7 @@ async fn a_realtime_match_shows_the_truth_the_referee_and_our_layers() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn the_referee_shows_what_it_tracks_and_sends() {
-    let dir = tempfile::tempdir().unwrap();
-    let config = dir.path().join("ports.toml");
-    let mut file = std::fs::File::create(&config).unwrap();
-    writeln!(
-        file,
-        "[network]\ninterface = \"127.0.0.1\"\nvision_port = 44620\nreferee_port = 44621\n\
-         grsim_command_port = 44622\ngrsim_status_port_blue = 44623\ngrsim_status_port_yellow = 44624\n\
-         simulation_control_port = 44625\nsimulation_blue_port = 44626\nsimulation_yellow_port = 44627\n"
-    )
-    .unwrap();
+    let config = common::ports_config("viewer-referee", 44620);
     let config = config.to_str().unwrap();
     let _sim = start(&[
         "--config",

@@ -30,6 +30,7 @@ pub fn ports_config(name: &str, base: u16) -> std::path::PathBuf {
 }
 
 /// The last line of the command's stdout as JSON (panics with both streams when it is not).
+#[allow(dead_code)] // not every test binary uses every helper
 pub fn json(out: &std::process::Output) -> serde_json::Value {
     let stdout = String::from_utf8_lossy(&out.stdout);
     let line = stdout.lines().last().unwrap_or_default();
