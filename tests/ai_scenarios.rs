@@ -446,3 +446,26 @@ fn a_loose_ball_near_our_goal_is_played_by_the_nearest_of_ours() {
         );
     }
 }
+
+/// Seed 25 against zone at 88 s: our free kick 0.2 m from the touch line, the leader 1.5 m
+/// away with an opponent standing against its back. It jittered on the spot for 10 s and the
+/// free kick timed out. The kick is taken within 5 s.
+#[test]
+fn a_free_kick_by_the_touch_line_is_taken_with_an_opponent_behind_the_leader() {
+    let ball = Vec2::new(1.07, 4.29);
+    let mut s = Scenario::new(
+        &[(0, Vec2::new(-5.8, 0.0)), (7, Vec2::new(2.33, 3.14)), (8, Vec2::new(1.65, 2.89))],
+        &[(1, Vec2::new(1.8, 2.7))],
+        ball,
+        Vec2::zeros(),
+    );
+    let took = s.run_until(&ctx(Situation::FreeKick { ours: true }), 8.0, |s| {
+        (s.world.ball.pos - ball).norm() > 0.05
+    });
+    assert!(
+        took.is_some_and(|t| t < 5.0),
+        "the free kick was not taken: {took:?}; leader at {:?}",
+        s.robot(TeamColor::Blue, 8).pos
+    );
+}
+

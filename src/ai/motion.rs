@@ -35,14 +35,20 @@ impl Obstacle {
         }
     }
 
-    /// Whether the segment a→b passes through the obstacle (grown by `margin`).
+    /// Whether the segment a→b passes through the obstacle (grown by `margin`). A segment that
+    /// starts within the grown obstacle blocks only if it goes deeper: a robot standing next to
+    /// an opponent may always walk away from it (else every way counted as blocked, and the
+    /// robot circled the opponent on the spot: a free kick of ours timed out that way).
     pub fn blocks(&self, a: Vec2, b: Vec2, margin: f32) -> bool {
+        const DEEPER: f32 = 1e-4;
         match *self {
             Obstacle::Circle { center, radius } => {
-                dist_point_segment(center, a, b) < radius + margin
+                let nearest = dist_point_segment(center, a, b);
+                nearest < radius + margin && nearest < (a - center).norm() - DEEPER
             }
             Obstacle::Capsule { a: c, b: d, radius } => {
-                dist_segment_segment(a, b, c, d) < radius + margin
+                let nearest = dist_segment_segment(a, b, c, d);
+                nearest < radius + margin && nearest < dist_point_segment(a, c, d) - DEEPER
             }
             Obstacle::Rect { .. } => {
                 // Sample the segment: rectangles are large, a 2 cm step is plenty.
@@ -492,6 +498,22 @@ mod tests {
             }
         }
         (p, closest)
+    }
+
+    /// A robot 0.06 m from an opponent's grown circle (inside the clearance, not inside the
+    /// half-clearance that sends it out first) walks straight away; through it stays blocked.
+    #[test]
+    fn a_robot_next_to_an_obstacle_may_walk_away_from_it() {
+        let o = Obstacle::Circle {
+            center: Vec2::new(1.8, 2.7),
+            radius: 0.18,
+        };
+        let at = Vec2::new(1.65, 2.89);
+        assert!(!o.blocks(at, Vec2::new(0.85, 4.30), 0.12), "away");
+        assert!(o.blocks(at, Vec2::new(2.2, 2.2), 0.12), "through");
+        assert!(o.blocks(Vec2::new(1.0, 2.7), Vec2::new(2.6, 2.7), 0.12), "from outside");
+        let (p, _) = drive(at, Vec2::new(0.85, 4.30), &[o], 120);
+        assert!((p - Vec2::new(0.85, 4.30)).norm() < 0.05, "reached {p:?}");
     }
 
     #[test]
