@@ -355,12 +355,13 @@ impl Team {
             let role = self.roles.iter().find(|r| r.0 == id);
             let cmd = out.iter().find(|c| c.id == id);
             eprintln!(
-                "trace t={:.2} {:?} robot {id} at {:?} role {:?} cmd {:?}",
+                "trace t={:.2} {:?} robot {id} at {:?} role {:?} cmd {:?} ball {:?}",
                 world.time,
                 ctx.situation,
-                robot.map(|r| (r.pos.x, r.pos.y)),
+                robot.map(|r| (r.pos.x, r.pos.y, r.orientation)),
                 role.map(|r| (&r.1, r.2.x, r.2.y)),
-                cmd.map(|c| (c.vel.x, c.vel.y, c.kick.is_some()))
+                cmd.map(|c| (c.vel.x, c.vel.y, c.kick.is_some(), c.dribbler)),
+                world.ball.map(|b| (b.pos.x, b.pos.y, b.vel.x, b.vel.y))
             );
         }
         Commands { robots: out }

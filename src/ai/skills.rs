@@ -436,7 +436,7 @@ pub fn goalie(
     // A slow ball in our defense area, or so close to it that no field robot plays it (see
     // `KEEPER_BALL_MARGIN`): chip it clear (`keeper_clearance`: towards the side of the field,
     // away from an attacker waiting where it would come down).
-    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && ball.vel.norm() < KEEPER_SLOW_BALL {
+    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && keeper_may_play(ctx, robot, ball) {
         let kick = Kick {
             mode: KickMode::Chip,
             speed: ctx.config.kick.chip_max_speed.min(4.0),
@@ -461,6 +461,15 @@ pub fn goalie(
         obstacles,
         limits,
     )
+}
+
+/// Whether the keeper plays a ball by its defense area instead of guarding the goal: a slow
+/// ball, or one on its own dribbler however fast the keeper carries it. A keeper that ran into
+/// a still ball caught it moving with it at ~0.7 m/s; taking that for a pass going by, it let
+/// go, and the ball rolled out of the area to the attacker waiting at its edge (seeds 119 at
+/// 57 s and 102 at 197 s against `press`, both goals).
+fn keeper_may_play(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
+    ball.vel.norm() < KEEPER_SLOW_BALL || ball_at_kicker(ctx, robot, ball)
 }
 
 /// A keeper's clearance that lands this much (m) farther from the nearest opponent than the
@@ -662,6 +671,32 @@ mod tests {
             "lands at {lands:?}, the opponent waits at {waiting:?}"
         );
         assert!(dir.x > 0.3, "still up the field: {dir:?}");
+    }
+
+    /// A keeper that runs into a still ball by its area's edge catches it on the dribbler,
+    /// moving with it at the keeper's speed: it must go on and clear it, not let go of it as a
+    /// fast ball going by (seed 102 at 197 s against `press`: it rolled out to an attacker).
+    #[test]
+    fn keeper_keeps_clearing_a_ball_it_carries_on_its_dribbler() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        let heading = 1.22f32;
+        let forward = Vec2::new(heading.cos(), heading.sin());
+        let mut keeper = Robot::at_rest(0, Vec2::new(-4.71, 1.49), heading);
+        keeper.vel = forward * 0.75;
+        let ball = Ball {
+            pos: keeper.pos + forward * ctx.touch_distance(),
+            vel: keeper.vel,
+            z: 0.0,
+            sliding: false,
+        };
+        assert!(ball.vel.norm() > KEEPER_SLOW_BALL);
+        let cmd = goalie(&ctx, &keeper, Some(&ball), &[], &[], &ctx.limits);
+        assert!(
+            cmd.dribbler > 0.0 || cmd.kick.is_some(),
+            "the keeper lets go of the ball on its dribbler: {cmd:?}"
+        );
     }
 
     #[test]
