@@ -373,11 +373,13 @@ pub fn best_shot(world: &World, from: Vec2, exclude: Option<u32>) -> Option<(Vec
 }
 
 /// Balls this close (m) outside our defense area are the keeper's: field robots leave them
-/// alone. A field robot's centre keeps 0.11 m off the area (the rule guard) and must stand
-/// 0.1 m behind the ball to kick it, so closer balls it can only play from the field side; in
-/// grSim one lay 0.08 m off the corner for 10 s with an opponent on that side, and nobody of
-/// ours played it (0.05 here then).
-pub const KEEPER_BALL_MARGIN: f32 = 0.05;
+/// alone. A field robot's centre keeps 0.11 m off the area (the rule guard; its path planner
+/// 0.21 m) and must stand 0.1 m behind the ball to kick it, so closer balls it can only play
+/// from the field side; in grSim one lay 0.08 m off the corner for 10 s with an opponent on
+/// that side, and nobody of ours played it. At 0.05 m a still ball 0.1 m off the area lay
+/// there for over a second, the keeper at home and ours unable to line up, until an attacker
+/// shot from it (seeds 109 at 29 s and 157 at 177 s against `press`).
+pub const KEEPER_BALL_MARGIN: f32 = 0.15;
 /// A ball in our defense area slower than this (m/s) is the keeper's to play.
 pub const KEEPER_SLOW_BALL: f32 = 0.6;
 
@@ -450,6 +452,15 @@ pub fn goalie(
         // the kicker the branch above turns with it and clears.
         let reach = approach_from_field(ctx, ball.pos, dir);
         return kick_ball(ctx, robot, ball, reach, None, true, &[], limits);
+    }
+    // A ball going through or out of the area that is no shot (a save's rebound rolling out
+    // to the attackers at the area's edge): meet it where the keeper first can, if that is in
+    // the area; slowed or on the dribbler, the branch above then clears it.
+    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN)
+        && let Some((point, _)) = interception(ctx, robot, ball)
+        && f.in_our_defense_area(point, KEEPER_BALL_MARGIN)
+    {
+        return receive(ctx, robot, ball, &[], limits);
     }
     // Otherwise: on the line from the goal centre towards the ball.
     let target = keeper_spot(ctx, ball.pos);
@@ -697,6 +708,43 @@ mod tests {
             cmd.dribbler > 0.0 || cmd.kick.is_some(),
             "the keeper lets go of the ball on its dribbler: {cmd:?}"
         );
+    }
+
+    /// A save's rebound rolling out of the area, no shot: the keeper goes to meet it instead
+    /// of going home while it rolls out to the attackers at the area's edge (seeds 154 at
+    /// 132.6 s and 157 at 175.3 s against `press`: a goal each, 3 s later).
+    #[test]
+    fn keeper_meets_a_rebound_rolling_out_of_the_area() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        let keeper = Robot::at_rest(0, Vec2::new(-5.6, -0.3), 0.0);
+        let ball = Ball {
+            pos: Vec2::new(-5.4, -0.25),
+            vel: Vec2::new(1.3, 0.05),
+            z: 0.0,
+            sliding: false,
+        };
+        let cmd = goalie(&ctx, &keeper, Some(&ball), &[], &[], &ctx.limits);
+        assert!(
+            cmd.vel.x > 0.03 && cmd.dribbler > 0.0,
+            "the keeper lets the rebound roll out: {cmd:?}"
+        );
+    }
+
+    /// A still ball 0.1 m off our area is the keeper's: a field robot cannot line up behind
+    /// it without entering the area's clearance (seeds 109 at 29 s and 157 at 177 s against
+    /// `press`: it lay there for over a second until an attacker shot from it).
+    #[test]
+    fn keeper_plays_a_still_ball_just_off_its_area() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        let keeper = Robot::at_rest(0, Vec2::new(-5.6, 0.0), 0.0);
+        let edge = -field.half_length + field.defense_depth;
+        let ball = Ball::at_rest(Vec2::new(edge + 0.1, 0.07));
+        let cmd = goalie(&ctx, &keeper, Some(&ball), &[], &[], &ctx.limits);
+        assert!(cmd.vel.x > 0.03, "the keeper stays home: {cmd:?}");
     }
 
     #[test]
