@@ -373,11 +373,13 @@ pub fn best_shot(world: &World, from: Vec2, exclude: Option<u32>) -> Option<(Vec
 }
 
 /// Balls this close (m) outside our defense area are the keeper's: field robots leave them
-/// alone. A field robot's centre keeps 0.11 m off the area (the rule guard) and must stand
-/// 0.1 m behind the ball to kick it, so closer balls it can only play from the field side; in
-/// grSim one lay 0.08 m off the corner for 10 s with an opponent on that side, and nobody of
-/// ours played it (0.05 here then).
-pub const KEEPER_BALL_MARGIN: f32 = 0.05;
+/// alone. A field robot's centre keeps 0.11 m off the area (the rule guard; its path planner
+/// 0.21 m) and must stand 0.1 m behind the ball to kick it, so closer balls it can only play
+/// from the field side; in grSim one lay 0.08 m off the corner for 10 s with an opponent on
+/// that side, and nobody of ours played it. At 0.05 m a still ball 0.1 m off the area lay
+/// there for over a second, the keeper at home and ours unable to line up, until an attacker
+/// shot from it (seeds 109 at 29 s and 157 at 177 s against `press`).
+pub const KEEPER_BALL_MARGIN: f32 = 0.15;
 /// A ball in our defense area slower than this (m/s) is the keeper's to play.
 pub const KEEPER_SLOW_BALL: f32 = 0.6;
 
@@ -436,7 +438,7 @@ pub fn goalie(
     // A slow ball in our defense area, or so close to it that no field robot plays it (see
     // `KEEPER_BALL_MARGIN`): chip it clear (`keeper_clearance`: towards the side of the field,
     // away from an attacker waiting where it would come down).
-    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && ball.vel.norm() < KEEPER_SLOW_BALL {
+    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && keeper_may_play(ctx, robot, ball) {
         let kick = Kick {
             mode: KickMode::Chip,
             speed: ctx.config.kick.chip_max_speed.min(4.0),
@@ -451,6 +453,15 @@ pub fn goalie(
         let reach = approach_from_field(ctx, ball.pos, dir);
         return kick_ball(ctx, robot, ball, reach, None, true, &[], limits);
     }
+    // A ball going through or out of the area that is no shot (a save's rebound rolling out
+    // to the attackers at the area's edge): meet it where the keeper first can, if that is in
+    // the area; slowed or on the dribbler, the branch above then clears it.
+    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN)
+        && let Some((point, _)) = interception(ctx, robot, ball)
+        && f.in_our_defense_area(point, KEEPER_BALL_MARGIN)
+    {
+        return receive(ctx, robot, ball, &[], limits);
+    }
     // Otherwise: on the line from the goal centre towards the ball.
     let target = keeper_spot(ctx, ball.pos);
     go_to(
@@ -461,6 +472,15 @@ pub fn goalie(
         obstacles,
         limits,
     )
+}
+
+/// Whether the keeper plays a ball by its defense area instead of guarding the goal: a slow
+/// ball, or one on its own dribbler however fast the keeper carries it. A keeper that ran into
+/// a still ball caught it moving with it at ~0.7 m/s; taking that for a pass going by, it let
+/// go, and the ball rolled out of the area to the attacker waiting at its edge (seeds 119 at
+/// 57 s and 102 at 197 s against `press`, both goals).
+fn keeper_may_play(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
+    ball.vel.norm() < KEEPER_SLOW_BALL || ball_at_kicker(ctx, robot, ball)
 }
 
 /// A keeper's clearance that lands this much (m) farther from the nearest opponent than the
@@ -662,6 +682,69 @@ mod tests {
             "lands at {lands:?}, the opponent waits at {waiting:?}"
         );
         assert!(dir.x > 0.3, "still up the field: {dir:?}");
+    }
+
+    /// A keeper that runs into a still ball by its area's edge catches it on the dribbler,
+    /// moving with it at the keeper's speed: it must go on and clear it, not let go of it as a
+    /// fast ball going by (seed 102 at 197 s against `press`: it rolled out to an attacker).
+    #[test]
+    fn keeper_keeps_clearing_a_ball_it_carries_on_its_dribbler() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        let heading = 1.22f32;
+        let forward = Vec2::new(heading.cos(), heading.sin());
+        let mut keeper = Robot::at_rest(0, Vec2::new(-4.71, 1.49), heading);
+        keeper.vel = forward * 0.75;
+        let ball = Ball {
+            pos: keeper.pos + forward * ctx.touch_distance(),
+            vel: keeper.vel,
+            z: 0.0,
+            sliding: false,
+        };
+        assert!(ball.vel.norm() > KEEPER_SLOW_BALL);
+        let cmd = goalie(&ctx, &keeper, Some(&ball), &[], &[], &ctx.limits);
+        assert!(
+            cmd.dribbler > 0.0 || cmd.kick.is_some(),
+            "the keeper lets go of the ball on its dribbler: {cmd:?}"
+        );
+    }
+
+    /// A save's rebound rolling out of the area, no shot: the keeper goes to meet it instead
+    /// of going home while it rolls out to the attackers at the area's edge (seeds 154 at
+    /// 132.6 s and 157 at 175.3 s against `press`: a goal each, 3 s later).
+    #[test]
+    fn keeper_meets_a_rebound_rolling_out_of_the_area() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        let keeper = Robot::at_rest(0, Vec2::new(-5.6, -0.3), 0.0);
+        let ball = Ball {
+            pos: Vec2::new(-5.4, -0.25),
+            vel: Vec2::new(1.3, 0.05),
+            z: 0.0,
+            sliding: false,
+        };
+        let cmd = goalie(&ctx, &keeper, Some(&ball), &[], &[], &ctx.limits);
+        assert!(
+            cmd.vel.x > 0.03 && cmd.dribbler > 0.0,
+            "the keeper lets the rebound roll out: {cmd:?}"
+        );
+    }
+
+    /// A still ball 0.1 m off our area is the keeper's: a field robot cannot line up behind
+    /// it without entering the area's clearance (seeds 109 at 29 s and 157 at 177 s against
+    /// `press`: it lay there for over a second until an attacker shot from it).
+    #[test]
+    fn keeper_plays_a_still_ball_just_off_its_area() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        let keeper = Robot::at_rest(0, Vec2::new(-5.6, 0.0), 0.0);
+        let edge = -field.half_length + field.defense_depth;
+        let ball = Ball::at_rest(Vec2::new(edge + 0.1, 0.07));
+        let cmd = goalie(&ctx, &keeper, Some(&ball), &[], &[], &ctx.limits);
+        assert!(cmd.vel.x > 0.03, "the keeper stays home: {cmd:?}");
     }
 
     #[test]
