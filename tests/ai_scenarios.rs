@@ -454,7 +454,11 @@ fn a_loose_ball_near_our_goal_is_played_by_the_nearest_of_ours() {
 fn a_free_kick_by_the_touch_line_is_taken_with_an_opponent_behind_the_leader() {
     let ball = Vec2::new(1.07, 4.29);
     let mut s = Scenario::new(
-        &[(0, Vec2::new(-5.8, 0.0)), (7, Vec2::new(2.33, 3.14)), (8, Vec2::new(1.65, 2.89))],
+        &[
+            (0, Vec2::new(-5.8, 0.0)),
+            (7, Vec2::new(2.33, 3.14)),
+            (8, Vec2::new(1.65, 2.89)),
+        ],
         &[(1, Vec2::new(1.8, 2.7))],
         ball,
         Vec2::zeros(),
@@ -468,4 +472,3 @@ fn a_free_kick_by_the_touch_line_is_taken_with_an_opponent_behind_the_leader() {
         s.robot(TeamColor::Blue, 8).pos
     );
 }
-

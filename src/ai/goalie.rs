@@ -28,7 +28,15 @@ impl Team {
         let opponents: Vec<Vec2> = world.theirs.iter().map(|r| r.pos).collect();
         match ctx.situation {
             // Only in play may the keeper go for the ball.
-            Situation::Running => skills::goalie(skill, g, ball, &opponents, &obs, &skill.limits),
+            Situation::Running => skills::goalie(
+                skill,
+                g,
+                ball,
+                &opponents,
+                &obs,
+                &skill.limits,
+                skills::OUR_KEEPER,
+            ),
             Situation::PenaltyPrepare { ours: false } | Situation::Penalty { ours: false } => {
                 // On the goal line until the kick.
                 let y = ball.map_or(0.0, |b| (b.pos.y * 0.2).clamp(-0.3, 0.3));
@@ -38,13 +46,22 @@ impl Team {
                     && let Some(b) = ball
                     && b.vel.x < -0.3
                 {
-                    cmd = skills::goalie(skill, g, ball, &opponents, &[], &skill.limits);
+                    cmd = skills::goalie(
+                        skill,
+                        g,
+                        ball,
+                        &opponents,
+                        &[],
+                        &skill.limits,
+                        skills::OUR_KEEPER,
+                    );
                 }
                 cmd
             }
             _ => {
                 // Stay home, on the line to the ball, without touching it.
-                let mut cmd = skills::goalie(skill, g, None, &[], &obs, &skill.limits);
+                let mut cmd =
+                    skills::goalie(skill, g, None, &[], &obs, &skill.limits, skills::OUR_KEEPER);
                 if let Some(b) = ball {
                     // The spot the keeper takes in play: from a corner it stands by the near
                     // post (a free kick played along the goal line goes in there).

@@ -511,7 +511,10 @@ mod tests {
         let at = Vec2::new(1.65, 2.89);
         assert!(!o.blocks(at, Vec2::new(0.85, 4.30), 0.12), "away");
         assert!(o.blocks(at, Vec2::new(2.2, 2.2), 0.12), "through");
-        assert!(o.blocks(Vec2::new(1.0, 2.7), Vec2::new(2.6, 2.7), 0.12), "from outside");
+        assert!(
+            o.blocks(Vec2::new(1.0, 2.7), Vec2::new(2.6, 2.7), 0.12),
+            "from outside"
+        );
         let (p, _) = drive(at, Vec2::new(0.85, 4.30), &[o], 120);
         assert!((p - Vec2::new(0.85, 4.30)).norm() < 0.05, "reached {p:?}");
     }

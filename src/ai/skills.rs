@@ -380,6 +380,26 @@ pub fn best_shot(world: &World, from: Vec2, exclude: Option<u32>) -> Option<(Vec
 /// there for over a second, the keeper at home and ours unable to line up, until an attacker
 /// shot from it (seeds 109 at 29 s and 157 at 177 s against `press`).
 pub const KEEPER_BALL_MARGIN: f32 = 0.15;
+
+/// How far a keeper goes for the ball. Ours meets rebounds in its area and plays balls up to
+/// [`KEEPER_BALL_MARGIN`] off it; the sparring teams' keepers stay on their line as the ladder
+/// issue describes them (they play only slow balls up to 0.05 m off the area, and, like ours,
+/// a ball they carry).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeeperReach {
+    pub margin: f32,
+    pub meets_rebounds: bool,
+}
+
+pub const OUR_KEEPER: KeeperReach = KeeperReach {
+    margin: KEEPER_BALL_MARGIN,
+    meets_rebounds: true,
+};
+
+pub const LINE_KEEPER: KeeperReach = KeeperReach {
+    margin: 0.05,
+    meets_rebounds: false,
+};
 /// A ball in our defense area slower than this (m/s) is the keeper's to play.
 pub const KEEPER_SLOW_BALL: f32 = 0.6;
 
@@ -393,6 +413,7 @@ pub fn goalie(
     opponents: &[Vec2],
     obstacles: &[Obstacle],
     limits: &MoveLimits,
+    reach: KeeperReach,
 ) -> RobotCommand {
     let f = ctx.field;
     let line_x = -f.half_length + 0.12;
@@ -438,7 +459,7 @@ pub fn goalie(
     // A slow ball in our defense area, or so close to it that no field robot plays it (see
     // `KEEPER_BALL_MARGIN`): chip it clear (`keeper_clearance`: towards the side of the field,
     // away from an attacker waiting where it would come down).
-    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN) && keeper_may_play(ctx, robot, ball) {
+    if f.in_our_defense_area(ball.pos, reach.margin) && keeper_may_play(ctx, robot, ball) {
         let kick = Kick {
             mode: KickMode::Chip,
             speed: ctx.config.kick.chip_max_speed.min(4.0),
@@ -456,9 +477,10 @@ pub fn goalie(
     // A ball going through or out of the area that is no shot (a save's rebound rolling out
     // to the attackers at the area's edge): meet it where the keeper first can, if that is in
     // the area; slowed or on the dribbler, the branch above then clears it.
-    if f.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN)
+    if reach.meets_rebounds
+        && f.in_our_defense_area(ball.pos, reach.margin)
         && let Some((point, _)) = interception(ctx, robot, ball)
-        && f.in_our_defense_area(point, KEEPER_BALL_MARGIN)
+        && f.in_our_defense_area(point, reach.margin)
     {
         return receive(ctx, robot, ball, &[], limits);
     }
@@ -703,7 +725,15 @@ mod tests {
             sliding: false,
         };
         assert!(ball.vel.norm() > KEEPER_SLOW_BALL);
-        let cmd = goalie(&ctx, &keeper, Some(&ball), &[], &[], &ctx.limits);
+        let cmd = goalie(
+            &ctx,
+            &keeper,
+            Some(&ball),
+            &[],
+            &[],
+            &ctx.limits,
+            OUR_KEEPER,
+        );
         assert!(
             cmd.dribbler > 0.0 || cmd.kick.is_some(),
             "the keeper lets go of the ball on its dribbler: {cmd:?}"
@@ -725,7 +755,15 @@ mod tests {
             z: 0.0,
             sliding: false,
         };
-        let cmd = goalie(&ctx, &keeper, Some(&ball), &[], &[], &ctx.limits);
+        let cmd = goalie(
+            &ctx,
+            &keeper,
+            Some(&ball),
+            &[],
+            &[],
+            &ctx.limits,
+            OUR_KEEPER,
+        );
         assert!(
             cmd.vel.x > 0.03 && cmd.dribbler > 0.0,
             "the keeper lets the rebound roll out: {cmd:?}"
@@ -743,7 +781,15 @@ mod tests {
         let keeper = Robot::at_rest(0, Vec2::new(-5.6, 0.0), 0.0);
         let edge = -field.half_length + field.defense_depth;
         let ball = Ball::at_rest(Vec2::new(edge + 0.1, 0.07));
-        let cmd = goalie(&ctx, &keeper, Some(&ball), &[], &[], &ctx.limits);
+        let cmd = goalie(
+            &ctx,
+            &keeper,
+            Some(&ball),
+            &[],
+            &[],
+            &ctx.limits,
+            OUR_KEEPER,
+        );
         assert!(cmd.vel.x > 0.03, "the keeper stays home: {cmd:?}");
     }
 

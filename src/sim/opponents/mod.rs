@@ -38,7 +38,8 @@ pub(crate) fn skill_context<'a>(config: &'a Config, field: &'a Field) -> SkillCo
     }
 }
 
-/// The keeper (id 0) in open play: as our keeper plays (`skills::goalie`).
+/// The keeper (id 0) in open play: as our keeper plays (`skills::goalie`), staying nearer its
+/// line (`skills::LINE_KEEPER`: no going out for rebounds).
 pub(crate) fn keeper(ctx: &SkillContext, world: &World, ball: &Ball) -> Option<RobotCommand> {
     let k = world.ours.iter().find(|r| r.id == 0)?;
     let opponents: Vec<Vec2> = world.theirs.iter().map(|r| r.pos).collect();
@@ -49,6 +50,7 @@ pub(crate) fn keeper(ctx: &SkillContext, world: &World, ball: &Ball) -> Option<R
         &opponents,
         &[],
         &ctx.limits,
+        skills::LINE_KEEPER,
     ))
 }
 
