@@ -154,7 +154,17 @@ async fn a_slow_page_gets_the_newest_frame_not_a_backlog() {
         Some(&999.0),
         "the newest frame arrives: {seen:?}"
     );
-    assert!(seen.len() < 10, "a backlog was sent: {} frames", seen.len());
+    assert!(
+        seen.windows(2).all(|w| w[0] < w[1]),
+        "frames arrive newest-first, never an older one again: {seen:?}"
+    );
+    // The publisher outran the socket: frames it could not send yet were replaced, not queued
+    // (how many got through depends on the machine; a queue would deliver all 1000).
+    assert!(
+        seen.len() < 500,
+        "a backlog was sent: {} frames",
+        seen.len()
+    );
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
