@@ -329,11 +329,7 @@ pub(super) fn dodge_rolling_ball(
         return target;
     }
     let dir = ball.vel / speed;
-    let roll = if ball.sliding {
-        StraightBall::kicked(&skill.ball_params, ball.pos, ball.vel)
-    } else {
-        StraightBall::with_switch_speed(&skill.ball_params, ball.pos, ball.vel, speed)
-    };
+    let roll = StraightBall::tracked(&skill.ball_params, ball.pos, ball.vel, ball.sliding);
     let end = ball.pos + dir * roll.stop_distance();
     let keep = STOP_DISTANCE + 0.15;
     let near = |p: Vec2| motion::dist_point_segment(p, ball.pos, end) < keep;

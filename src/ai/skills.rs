@@ -222,11 +222,7 @@ fn pivot_with_ball(
 
 /// The ball's predicted path sampled at the pass step, for interception.
 pub fn ball_samples(ctx: &SkillContext, ball: &Ball, out: &mut Vec<BallSample>) {
-    let model = if ball.sliding {
-        StraightBall::kicked(&ctx.ball_params, ball.pos, ball.vel)
-    } else {
-        StraightBall::with_switch_speed(&ctx.ball_params, ball.pos, ball.vel, ball.vel.norm())
-    };
+    let model = StraightBall::tracked(&ctx.ball_params, ball.pos, ball.vel, ball.sliding);
     let f = ctx.field;
     let bounds = FieldBounds {
         half_length: f.half_length,

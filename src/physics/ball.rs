@@ -204,6 +204,16 @@ impl StraightBall {
         Self::with_switch_speed(params, p0, v0, params.k_switch * v0.norm())
     }
 
+    /// The model of a ball the tracker sees at `p0` with `v0`: still sliding (just kicked) it
+    /// slides on, else it already rolls.
+    pub fn tracked(params: &BallParams, p0: Vec2, v0: Vec2, sliding: bool) -> Self {
+        if sliding {
+            Self::kicked(params, p0, v0)
+        } else {
+            Self::with_switch_speed(params, p0, v0, v0.norm())
+        }
+    }
+
     /// A ball that switches to rolling at `switch_speed` (clamped to [0, |v0|]).
     ///
     /// The tracker uses this for a ball seen already rolling: `switch_speed = |v0|`.

@@ -276,12 +276,7 @@ pub fn roll_path(params: &BallParams, pos: Vec2, vel: Vec2, sliding: bool) -> Ve
     if !speed.is_finite() || speed < 0.05 {
         return Vec::new();
     }
-    let model = if sliding {
-        StraightBall::kicked(params, pos, vel)
-    } else {
-        StraightBall::with_switch_speed(params, pos, vel, speed)
-    };
-    sample_roll(&model)
+    sample_roll(&StraightBall::tracked(params, pos, vel, sliding))
 }
 
 fn sample_roll(model: &StraightBall) -> Vec<P2> {
