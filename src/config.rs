@@ -350,6 +350,11 @@ pub struct PassConfig {
     /// false: in the tick, used a tick later, as the embedded simulator always does.
     pub sweep_worker: bool,
     pub progress_weight: f32,
+    /// Supporters move from the shape's spots to nearby points that offer an open pass
+    /// (`ai::support`).
+    pub supporters_seek_open: bool,
+    /// Drop flat passes whose ball would hit a robot's body on the way (`ai::attack::lane_blocked`).
+    pub body_check: bool,
 }
 
 impl Default for PassConfig {
@@ -368,6 +373,8 @@ impl Default for PassConfig {
             goalie_receives_in_defense_area: false,
             sweep_worker: true,
             progress_weight: 0.3,
+            supporters_seek_open: false,
+            body_check: true,
         }
     }
 }

@@ -126,3 +126,58 @@ fn shipped_mlp_beats_the_linear_scorer_on_mean_threat() {
     assert!(threat(mlp) > threat(lin), "{v}");
     assert!(mlp["completed_rate"].as_f64().unwrap() >= 0.9, "{v}");
 }
+
+#[test]
+fn train_ladder_plays_records_fits_and_writes_the_curve() {
+    let dir = std::env::temp_dir().join(format!("tikitaka-ladder-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (model, curve, logs) = (
+        dir.join("m.bpk"),
+        dir.join("curve.csv"),
+        dir.join("logs"),
+    );
+    let out = tikitaka(&[
+        "--no-view",
+        "train",
+        "ladder",
+        "--rounds",
+        "1",
+        "--matches",
+        "1",
+        "--seconds",
+        "90",
+        "--opponents",
+        "baseline",
+        "--fit-steps",
+        "40",
+        "--out",
+        model.to_str().unwrap(),
+        "--curve",
+        curve.to_str().unwrap(),
+        "--logs",
+        logs.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    // Round 0 played and fitted, round 1 played the fitted network only.
+    let csv = std::fs::read_to_string(&curve).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    assert_eq!((rows[0][0], rows[0][1], rows[0][2]), ("0", "baseline", "1"), "{csv}");
+    assert_eq!((rows[3][0], rows[3][1]), ("1", "all"), "{csv}");
+    let transitions: usize = rows[0][11].parse().unwrap();
+    assert!(transitions > 0, "our kicks became transitions: {csv}");
+    assert!(rows[0][12].parse::<f32>().unwrap().is_finite(), "{csv}");
+    assert_eq!(rows[3][12], "", "the last round only plays: {csv}");
+    assert!(curve.with_extension("png").exists());
+    // The logs were read and then removed; the model loads and differs from the shipped one.
+    assert_eq!(std::fs::read_dir(&logs).unwrap().count(), 0);
+    let config = Config::builtin().unwrap();
+    let fitted = score::mlp::load(&model, &config.score.hidden).unwrap().export();
+    let shipped = score::mlp::load(&config.score.resolved_model_path(), &config.score.hidden)
+        .unwrap()
+        .export();
+    assert_ne!(fitted, shipped, "the fit moved the weights");
+    let _ = std::fs::remove_dir_all(&dir);
+}

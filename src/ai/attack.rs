@@ -1,6 +1,6 @@
 //! The ball holder's choice: shoot, pass (the paper's best CACOP), or clear.
 
-use super::motion::dist_point_segment;
+use super::motion::{dist_point_segment, dist_segment_segment};
 use super::skills::best_shot;
 use crate::command::Kick;
 use crate::config::{Config, KickMode};
@@ -122,6 +122,51 @@ pub fn decide(
         },
         _ => clearance(world, leader, ball, config),
     }
+}
+
+/// A ball passing this close (m) to a robot's centre hits its body (radius 0.09, the ball's
+/// 0.0215, and a little for the kick's error).
+pub const BODY_REACH: f32 = 0.09 + 0.0215 + 0.02;
+/// The kick leaves this long (s) after the decision: the kicker still lines up.
+const KICK_DELAY: f32 = 0.15;
+/// Robots are followed along their velocity at most this long (s).
+const LANE_LOOKAHEAD: f32 = 0.6;
+
+/// Whether a robot other than `kicker` and `receiver` stands, or walks at its present velocity,
+/// in the way of a flat ball kicked from `from` at `speed` to `to`: the sweep counts a robot
+/// as an interceptor only once it can bring its centre onto the ball, but a ball that passes
+/// within its body's reach ([`BODY_REACH`]) hits it (against `press`, a third of our lost passes
+/// hit the presser in front of the ball within 0.05 s of the kick). Teammates count too: a
+/// pass deflected off one of ours goes anywhere (once into our own goal). A chip flies over.
+pub fn lane_blocked(
+    world: &World,
+    from: Vec2,
+    to: Vec2,
+    mode: KickMode,
+    speed: f32,
+    kicker: u32,
+    receiver: u32,
+) -> bool {
+    if mode == KickMode::Chip {
+        return false;
+    }
+    let d = to - from;
+    let len = d.norm();
+    if len < 1e-6 {
+        return false;
+    }
+    let u = d / len;
+    let mean_speed = (0.8 * speed).max(0.5);
+    let others = world
+        .theirs
+        .iter()
+        .chain(world.ours.iter().filter(|r| r.id != kicker && r.id != receiver));
+    others.into_iter().any(|r| {
+        // Where the robot is by the time the ball passes it, walking as it walks now.
+        let along = (r.pos - from).dot(&u).clamp(0.0, len);
+        let t = (KICK_DELAY + along / mean_speed).min(LANE_LOOKAHEAD);
+        dist_segment_segment(r.pos, r.pos + r.vel * t, from, to) < BODY_REACH
+    })
 }
 
 /// An opponent's centre this close to the ball (m) has it or is about to play it.
@@ -269,5 +314,48 @@ impl PassPlanner for LinePassPlanner {
                 ))
             })
             .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Field;
+
+    fn world() -> World {
+        let mut w = World::empty(Field::default());
+        w.ball = Some(Ball::at_rest(Vec2::zeros()));
+        w.ours.push(Robot::at_rest(1, Vec2::new(-0.11, 0.0), 0.0));
+        w.ours.push(Robot::at_rest(2, Vec2::new(3.0, 0.0), 0.0));
+        w
+    }
+
+    fn blocked(w: &World, mode: KickMode) -> bool {
+        lane_blocked(w, Vec2::zeros(), Vec2::new(2.9, 0.0), mode, 4.0, 1, 2)
+    }
+
+    #[test]
+    fn a_body_beside_the_lane_blocks_a_flat_pass_not_a_chip() {
+        let mut w = world();
+        assert!(!blocked(&w, KickMode::Flat), "kicker and receiver do not count");
+        w.theirs.push(Robot::at_rest(7, Vec2::new(1.2, 0.1), 0.0));
+        assert!(blocked(&w, KickMode::Flat));
+        assert!(!blocked(&w, KickMode::Chip));
+        w.theirs[0].pos.y = 0.3;
+        assert!(!blocked(&w, KickMode::Flat), "0.3 m off: the ball passes");
+    }
+
+    #[test]
+    fn a_robot_walking_into_the_lane_blocks_it_and_so_does_a_teammate() {
+        let mut w = world();
+        let mut runner = Robot::at_rest(7, Vec2::new(0.8, 0.6), 0.0);
+        runner.vel = Vec2::new(0.0, -2.5);
+        w.theirs.push(runner);
+        assert!(blocked(&w, KickMode::Flat), "it gets there before the ball");
+        w.theirs[0].vel = Vec2::new(0.0, 2.5);
+        assert!(!blocked(&w, KickMode::Flat), "walking away");
+        w.theirs.clear();
+        w.ours.push(Robot::at_rest(3, Vec2::new(2.0, -0.08), 0.0));
+        assert!(blocked(&w, KickMode::Flat), "a teammate in the way deflects it");
     }
 }

@@ -218,10 +218,21 @@ impl Team {
             return attack::clearance(world, leader, ball, &self.config);
         }
         // Keep an unkicked plan for a while, so the receiver can get there.
+        // (Unless a robot has walked into its way since: then choose again.)
         if let Some(p) = self.pass
             && !p.kicked
             && p.kicker == leader.id
             && world.time - p.since < 1.5
+            && !(self.config.pass.body_check
+                && attack::lane_blocked(
+                    world,
+                    ball.pos,
+                    p.point,
+                    p.kick.mode,
+                    p.kick.speed,
+                    leader.id,
+                    p.receiver,
+                ))
         {
             return Decision::Pass {
                 receiver: p.receiver,

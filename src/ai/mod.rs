@@ -25,6 +25,7 @@ mod leader;
 mod placement;
 mod positions;
 mod rules;
+mod support;
 
 use crate::command::{Commands, Kick};
 use crate::config::Config;
@@ -150,6 +151,9 @@ pub struct Team {
     /// The opponents' likely receivers (their sweep), for the markers.
     threats: threats::Threats,
     threat_ids: Vec<u32>,
+    /// Each supporter slot's point last frame (`support::open_spots` keeps it unless another
+    /// is clearly more open).
+    support_last: std::collections::HashMap<String, Vec2>,
     /// What the last tick did, for the viewer.
     shown: view::Shown,
 }
@@ -220,6 +224,7 @@ impl Team {
             place_holding: None,
             threats: threats::Threats::new(config),
             threat_ids: Vec::new(),
+            support_last: std::collections::HashMap::new(),
             shown: view::Shown::default(),
         }
     }

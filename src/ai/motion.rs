@@ -162,7 +162,8 @@ pub fn dist_point_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
     (p - closest_on_segment(p, a, b)).norm()
 }
 
-fn dist_segment_segment(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f32 {
+/// Shortest distance between the segments a–b and c–d.
+pub fn dist_segment_segment(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f32 {
     let cross = |o: Vec2, p: Vec2, q: Vec2| (p - o).perp(&(q - o));
     let intersect = cross(a, b, c).signum() != cross(a, b, d).signum()
         && cross(c, d, a).signum() != cross(c, d, b).signum();

@@ -6,7 +6,11 @@ use super::roles::Slot;
 use super::rules::{clamp_to_situation, dodge_rolling_ball};
 use super::{
     Context, DEFENDER_OFFSET, GUARD_OWN_AREA_MARGIN, MARKER_MIN_GAP, Situation, Team, guard, skills,
+    support,
 };
+
+/// Supporters' points keep this far (m) outside both defense areas (as the shape's spots do).
+const SUPPORT_AREA_MARGIN: f32 = 0.4;
 use crate::command::RobotCommand;
 use crate::geometry::Vec2;
 use crate::world::{Robot, World};
@@ -80,7 +84,8 @@ impl Team {
             }
         }
         // Everyone else takes a position: defenders, markers, supporters.
-        let slots = self.position_slots(world, ctx, rest.len(), ball_pos);
+        let mut slots = self.position_slots(world, ctx, rest.len(), ball_pos);
+        self.open_support_spots(world, ctx, &mut slots, ball_pos);
         let robot_list: Vec<(u32, Vec2)> = rest.iter().map(|r| (r.id, r.pos)).collect();
         let limits = skill.limits;
         let assigned = self.assigner.assign(&robot_list, &slots, |j, t| {
@@ -120,6 +125,39 @@ impl Team {
             }
         }
         commands
+    }
+
+    /// Moves the supporters' spots to where they offer an open pass (`support::open_spots`),
+    /// while we play the ball (`pass.supporters_seek_open`).
+    fn open_support_spots(&mut self, world: &World, ctx: &Context, slots: &mut [Slot], ball: Vec2) {
+        let ours_to_play = matches!(
+            ctx.situation,
+            Situation::Running | Situation::FreeKick { ours: true }
+        );
+        if !self.config.pass.supporters_seek_open || !ours_to_play {
+            self.support_last.clear();
+            return;
+        }
+        let f = world.field;
+        let spots: Vec<(String, Vec2)> = slots
+            .iter()
+            .filter(|s| s.name.starts_with("support"))
+            .map(|s| (s.name.clone(), s.target))
+            .collect();
+        let limits = support::OpponentLimits {
+            acc: self.config.opponent.acc_max,
+            vel: self.config.opponent.vel_max,
+        };
+        let keep = |p: Vec2| {
+            !f.in_our_defense_area(p, SUPPORT_AREA_MARGIN)
+                && !f.in_their_defense_area(p, SUPPORT_AREA_MARGIN)
+        };
+        let open = support::open_spots(world, ball, &spots, limits, &mut self.support_last, keep);
+        for ((name, _), p) in spots.iter().zip(open) {
+            if let Some(s) = slots.iter_mut().find(|s| &s.name == name) {
+                s.target = p;
+            }
+        }
     }
 
     /// Positions for the robots that do not play the ball, best first.

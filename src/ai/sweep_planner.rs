@@ -4,7 +4,7 @@
 //! scorer ranks them (linear weights now, the learned MLP where configured); the best one
 //! becomes the leader's pass and the receiver's target.
 
-use super::attack::{Decision, PassKick, PassPlanner, shot_score};
+use super::attack::{Decision, PassKick, PassPlanner, lane_blocked, shot_score};
 use super::skills::best_shot;
 use super::view::{FeasiblePoint, ShownFeasible};
 use crate::command::Kick;
@@ -136,6 +136,18 @@ impl SweepPassPlanner {
             .into_iter()
             .filter(|c| c.features.ball_speed * speed_scale <= MAX_ARRIVAL_SPEED)
             .filter(|c| (Vec2::new(c.point[0], c.point[1]) - origin).norm() >= MIN_PASS_DISTANCE)
+            .filter(|c| {
+                !config.pass.body_check
+                    || !lane_blocked(
+                        world,
+                        origin,
+                        Vec2::new(c.point[0], c.point[1]),
+                        c.action.mode,
+                        c.action.speed,
+                        leader,
+                        c.receiver,
+                    )
+            })
             .collect();
         if playable.is_empty() {
             return None;

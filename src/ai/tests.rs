@@ -168,3 +168,52 @@ fn a_pressed_clearance_stays_in_the_field() {
     // Still towards the approach's side, not straight up the field.
     assert!(dir.y > 0.3, "{dir:?}");
 }
+
+/// Against `press`, a third of our lost passes hit the presser standing in front of the ball
+/// within 0.05 s of the kick: the sweep counts an opponent only once it can bring its centre
+/// onto the ball, and from 8 cm beside the lane it cannot before the ball is past, though the
+/// ball runs into its body. With `pass.body_check` no flat pass of the ranked set runs into it.
+#[test]
+fn the_planner_does_not_pass_into_a_body_beside_the_ball() {
+    use crate::ai::attack::PassPlanner;
+    let mut w = World::empty(Field::default());
+    w.ball = Some(Ball::at_rest(Vec2::new(0.0, 0.0)));
+    w.ours.push(Robot::at_rest(1, Vec2::new(-0.12, 0.0), 0.0));
+    w.ours.push(Robot::at_rest(2, Vec2::new(3.0, 0.0), 0.0));
+    w.ours.push(Robot::at_rest(3, Vec2::new(0.5, 2.5), 0.0));
+    w.theirs
+        .push(Robot::at_rest(4, Vec2::new(0.3, 0.08), std::f32::consts::PI));
+    w.theirs
+        .push(Robot::at_rest(0, Vec2::new(5.5, 0.0), std::f32::consts::PI));
+    // The flat passes of the ranked set whose ball runs into a body (robots at rest: the
+    // kick's speed does not matter).
+    let blocked_with = |body_check: bool| {
+        let mut config = Config::default();
+        config.pass.backend = crate::config::SweepBackend::Cpu;
+        config.pass.body_check = body_check;
+        let mut planner = sweep_planner::SweepPassPlanner::new(
+            &config,
+            None,
+            crate::pass::pipeline::Delivery::Inline,
+        );
+        assert!(planner.best_pass(&w, 1, &config).is_some(), "a pass");
+        let shown = planner.feasible().expect("the ranked set");
+        let flat: Vec<_> = shown.points.iter().filter(|p| !p.chip).collect();
+        assert!(!flat.is_empty());
+        flat.iter()
+            .filter(|p| {
+                attack::lane_blocked(
+                    &w,
+                    Vec2::zeros(),
+                    p.point,
+                    crate::config::KickMode::Flat,
+                    4.0,
+                    1,
+                    p.receiver,
+                )
+            })
+            .count()
+    };
+    assert!(blocked_with(false) > 0, "the sweep alone keeps passes into it");
+    assert_eq!(blocked_with(true), 0);
+}

@@ -43,12 +43,7 @@ pub struct MatchArgs {
     pub simulator: crate::cli::netmatch::Simulator,
 }
 
-/// Simulated seconds after which a match of `seconds` playing time is cut off: two halves, the
-/// break, and room for the stoppage that ends each half.
-pub fn match_limit(config: &Config, seconds: f64) -> f64 {
-    let r = &config.sim.referee;
-    seconds + (r.half_time_seconds + 4.0 * (r.stop_seconds + r.prepare_seconds)) as f64 + 60.0
-}
+pub use crate::sim::match_runner::match_limit;
 
 /// Plays the match and returns its report.
 pub fn play(args: &MatchArgs, config: &Config) -> anyhow::Result<MatchReport> {

@@ -1,9 +1,10 @@
 //! `tikitaka train selfplay`: deep Q-learning of the pass scorer in the embedded 4 v 4 world.
 //! `tikitaka train offline LOG…`: the same learner fitted on the decisions found in SSL logs.
+//! `tikitaka train ladder`: the same, on our own matches against the sparring ladder.
 
 use crate::config::Config;
 use crate::score::offline::{self, Bootstrap, OfflineParams, Teams};
-use crate::score::{mlp, selfplay};
+use crate::score::{ladder, mlp, selfplay};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -17,6 +18,50 @@ pub enum TrainCommand {
     /// find each kick, who got the ball and the CACOP that matches it, and fit Q on the
     /// transitions; write the model.
     Offline(OfflineArgs),
+    /// Whole matches against the sparring ladder with the network as our scorer, recorded and
+    /// read back as in `offline`, Q fitted on our kicks after each round; write the model and
+    /// the learning curve (CSV and PNG: each round's results against each opponent).
+    Ladder(LadderTrainArgs),
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct LadderTrainArgs {
+    /// Rounds of play + fit (one more round plays the final network, for the curve).
+    #[arg(long, default_value_t = 4)]
+    pub rounds: usize,
+    /// Matches against each opponent per round.
+    #[arg(long, default_value_t = 16)]
+    pub matches: u64,
+    /// Playing time of each match (simulated seconds, two halves).
+    #[arg(long, default_value_t = 300.0)]
+    pub seconds: f64,
+    /// The sparring teams, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "baseline,press,zone")]
+    pub opponents: Vec<String>,
+    /// Seed of the first match (round r plays seeds seed + r·matches …).
+    #[arg(long, default_value_t = 1001)]
+    pub seed: u64,
+    /// Gradient steps per round.
+    #[arg(long, default_value_t = 1000)]
+    pub fit_steps: usize,
+    /// The next state's value (see `train offline --help`).
+    #[arg(long, value_enum, default_value = "taken")]
+    pub bootstrap: Bootstrap,
+    /// Start from this model file [default: score.model, the shipped network].
+    #[arg(long)]
+    pub init: Option<PathBuf>,
+    /// Model file to write [default: score.model].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Learning curve CSV; a PNG with the same stem is written next to it.
+    #[arg(long, default_value = "ladder_curve.csv")]
+    pub curve: PathBuf,
+    /// Directory for the rounds' match logs.
+    #[arg(long, default_value = "ladder-logs")]
+    pub logs: PathBuf,
+    /// Keep the match logs (by default each round's are deleted once read).
+    #[arg(long)]
+    pub keep_logs: bool,
 }
 
 #[derive(Debug, Clone, clap::Args)]
@@ -82,7 +127,77 @@ pub fn run(cmd: TrainCommand, config: &Config) -> anyhow::Result<()> {
     match cmd {
         TrainCommand::Selfplay(a) => selfplay_cmd(a, config),
         TrainCommand::Offline(a) => offline_cmd(a, config),
+        TrainCommand::Ladder(a) => ladder_cmd(a, config),
     }
+}
+
+pub fn ladder_cmd(a: LadderTrainArgs, config: &Config) -> anyhow::Result<()> {
+    let init_path = a
+        .init
+        .clone()
+        .unwrap_or_else(|| config.score.resolved_model_path());
+    let init = mlp::load(&init_path, &config.score.hidden)?.export();
+    let out = a.out.clone().unwrap_or_else(|| config.score.model.clone());
+    let params = ladder::LadderParams {
+        rounds: a.rounds,
+        matches: a.matches,
+        seconds: a.seconds,
+        opponents: a.opponents.clone(),
+        seed: a.seed,
+        fit_steps: a.fit_steps,
+        bootstrap: a.bootstrap,
+        logs: a.logs.clone(),
+        keep_logs: a.keep_logs,
+    };
+    let bar = ProgressBar::new(a.rounds as u64 + 1);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} rounds {elapsed} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let (dqn, curve) = ladder::train(config, &params, &init, |p| {
+        let all = ladder::total(&p.results);
+        bar.set_message(format!(
+            "round {}: won {} drew {} lost {}, buffer {}",
+            p.round, all.won, all.drawn, all.lost, p.transitions
+        ));
+        bar.inc(1);
+    })?;
+    bar.finish();
+    mlp::save(dqn.model(), &out)?;
+    std::fs::write(&a.curve, ladder::curve_csv(&curve))
+        .with_context(|| format!("cannot write {}", a.curve.display()))?;
+    let png = a.curve.with_extension("png");
+    ladder::curve_png(&curve, &png)?;
+    println!(
+        "model {} (from {}; hidden {:?})",
+        out.display(),
+        init_path.display(),
+        config.score.hidden
+    );
+    println!("curve {} and {}", a.curve.display(), png.display());
+    for p in &curve {
+        let per: Vec<String> = p
+            .results
+            .iter()
+            .map(|r| {
+                format!(
+                    "{} {}/{}/{} {}:{}",
+                    r.opponent, r.won, r.drawn, r.lost, r.goals_for, r.goals_against
+                )
+            })
+            .collect();
+        let fit = p.mean_loss.map_or("play only".to_string(), |l| {
+            format!("{} transitions, loss {l:.4}", p.transitions)
+        });
+        println!(
+            "round {:>2}  {}  ({} decisions, {} matched; {fit})",
+            p.round,
+            per.join(", "),
+            p.stats.decisions,
+            p.stats.matched
+        );
+    }
+    Ok(())
 }
 
 pub fn selfplay_cmd(a: SelfplayArgs, config: &Config) -> anyhow::Result<()> {

@@ -11,6 +11,7 @@ pub mod dqn;
 pub mod episode;
 pub mod eval;
 pub mod heatmap;
+pub mod ladder;
 pub mod linear;
 pub mod mlp;
 pub mod offline;

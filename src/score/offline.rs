@@ -573,7 +573,8 @@ pub struct OfflineStats {
 }
 
 impl OfflineStats {
-    fn add(&mut self, o: &OfflineStats) {
+    /// Adds another log's counts (the mean reward weighted by transitions).
+    pub fn add(&mut self, o: &OfflineStats) {
         let (n0, n1) = (self.transitions as f32, o.transitions as f32);
         let (d0, d1) = (self.decisions as f32, o.decisions as f32);
         let mean_reward = if n0 + n1 > 0.0 {

@@ -72,9 +72,7 @@ pub fn series(
     );
     let mut config = config.clone();
     config.sim.referee.half_seconds = (seconds / 2.0) as f32;
-    let r = &config.sim.referee;
-    let limit =
-        seconds + (r.half_time_seconds + 4.0 * (r.stop_seconds + r.prepare_seconds)) as f64 + 60.0;
+    let limit = crate::sim::match_runner::match_limit(&config, seconds);
     let results: Vec<anyhow::Result<(u32, u32)>> = (0..matches)
         .into_par_iter()
         .map(|i| {
