@@ -132,11 +132,7 @@ fn train_ladder_plays_records_fits_and_writes_the_curve() {
     let dir = std::env::temp_dir().join(format!("tikitaka-ladder-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let (model, curve, logs) = (
-        dir.join("m.bpk"),
-        dir.join("curve.csv"),
-        dir.join("logs"),
-    );
+    let (model, curve, logs) = (dir.join("m.bpk"), dir.join("curve.csv"), dir.join("logs"));
     let out = tikitaka(&[
         "--no-view",
         "train",
@@ -162,9 +158,17 @@ fn train_ladder_plays_records_fits_and_writes_the_curve() {
     assert!(out.status.success(), "{stderr}");
     // Round 0 played and fitted, round 1 played the fitted network only.
     let csv = std::fs::read_to_string(&curve).unwrap();
-    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     assert_eq!(rows.len(), 4, "{csv}");
-    assert_eq!((rows[0][0], rows[0][1], rows[0][2]), ("0", "baseline", "1"), "{csv}");
+    assert_eq!(
+        (rows[0][0], rows[0][1], rows[0][2]),
+        ("0", "baseline", "1"),
+        "{csv}"
+    );
     assert_eq!((rows[3][0], rows[3][1]), ("1", "all"), "{csv}");
     let transitions: usize = rows[0][11].parse().unwrap();
     assert!(transitions > 0, "our kicks became transitions: {csv}");
@@ -172,9 +176,11 @@ fn train_ladder_plays_records_fits_and_writes_the_curve() {
     assert_eq!(rows[3][12], "", "the last round only plays: {csv}");
     assert!(curve.with_extension("png").exists());
     // The logs were read and then removed; the model loads and differs from the shipped one.
-    assert_eq!(std::fs::read_dir(&logs).unwrap().count(), 0);
+    assert!(!logs.exists(), "the logs' directory is left behind");
     let config = Config::builtin().unwrap();
-    let fitted = score::mlp::load(&model, &config.score.hidden).unwrap().export();
+    let fitted = score::mlp::load(&model, &config.score.hidden)
+        .unwrap()
+        .export();
     let shipped = score::mlp::load(&config.score.resolved_model_path(), &config.score.hidden)
         .unwrap()
         .export();

@@ -157,10 +157,12 @@ pub fn lane_blocked(
     }
     let u = d / len;
     let mean_speed = (0.8 * speed).max(0.5);
-    let others = world
-        .theirs
-        .iter()
-        .chain(world.ours.iter().filter(|r| r.id != kicker && r.id != receiver));
+    let others = world.theirs.iter().chain(
+        world
+            .ours
+            .iter()
+            .filter(|r| r.id != kicker && r.id != receiver),
+    );
     others.into_iter().any(|r| {
         // Where the robot is by the time the ball passes it, walking as it walks now.
         let along = (r.pos - from).dot(&u).clamp(0.0, len);
@@ -337,7 +339,10 @@ mod tests {
     #[test]
     fn a_body_beside_the_lane_blocks_a_flat_pass_not_a_chip() {
         let mut w = world();
-        assert!(!blocked(&w, KickMode::Flat), "kicker and receiver do not count");
+        assert!(
+            !blocked(&w, KickMode::Flat),
+            "kicker and receiver do not count"
+        );
         w.theirs.push(Robot::at_rest(7, Vec2::new(1.2, 0.1), 0.0));
         assert!(blocked(&w, KickMode::Flat));
         assert!(!blocked(&w, KickMode::Chip));
@@ -356,6 +361,9 @@ mod tests {
         assert!(!blocked(&w, KickMode::Flat), "walking away");
         w.theirs.clear();
         w.ours.push(Robot::at_rest(3, Vec2::new(2.0, -0.08), 0.0));
-        assert!(blocked(&w, KickMode::Flat), "a teammate in the way deflects it");
+        assert!(
+            blocked(&w, KickMode::Flat),
+            "a teammate in the way deflects it"
+        );
     }
 }

@@ -5,8 +5,8 @@
 use super::roles::Slot;
 use super::rules::{clamp_to_situation, dodge_rolling_ball};
 use super::{
-    Context, DEFENDER_OFFSET, GUARD_OWN_AREA_MARGIN, MARKER_MIN_GAP, Situation, Team, guard, skills,
-    support,
+    Context, DEFENDER_OFFSET, GUARD_OWN_AREA_MARGIN, MARKER_MIN_GAP, Situation, Team, guard,
+    skills, support,
 };
 
 /// Supporters' points keep this far (m) outside both defense areas (as the shape's spots do).

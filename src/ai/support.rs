@@ -190,7 +190,8 @@ mod tests {
         let p = picked[0];
         assert!(p != spot, "stayed in the shadow");
         assert!(
-            lane_margin(&w, Vec2::zeros(), p, LIMITS) > lane_margin(&w, Vec2::zeros(), spot, LIMITS) + 0.2,
+            lane_margin(&w, Vec2::zeros(), p, LIMITS)
+                > lane_margin(&w, Vec2::zeros(), spot, LIMITS) + 0.2,
             "{p:?}"
         );
         assert!((p - spot).norm() <= 1.0 + 1e-4, "{p:?}");

@@ -181,8 +181,11 @@ fn the_planner_does_not_pass_into_a_body_beside_the_ball() {
     w.ours.push(Robot::at_rest(1, Vec2::new(-0.12, 0.0), 0.0));
     w.ours.push(Robot::at_rest(2, Vec2::new(3.0, 0.0), 0.0));
     w.ours.push(Robot::at_rest(3, Vec2::new(0.5, 2.5), 0.0));
-    w.theirs
-        .push(Robot::at_rest(4, Vec2::new(0.3, 0.08), std::f32::consts::PI));
+    w.theirs.push(Robot::at_rest(
+        4,
+        Vec2::new(0.3, 0.08),
+        std::f32::consts::PI,
+    ));
     w.theirs
         .push(Robot::at_rest(0, Vec2::new(5.5, 0.0), std::f32::consts::PI));
     // The flat passes of the ranked set whose ball runs into a body (robots at rest: the
@@ -214,6 +217,9 @@ fn the_planner_does_not_pass_into_a_body_beside_the_ball() {
             })
             .count()
     };
-    assert!(blocked_with(false) > 0, "the sweep alone keeps passes into it");
+    assert!(
+        blocked_with(false) > 0,
+        "the sweep alone keeps passes into it"
+    );
     assert_eq!(blocked_with(true), 0);
 }

@@ -25,7 +25,8 @@ pub enum EvalCommand {
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct MatchSeriesArgs {
-    #[arg(long, default_value_t = 20)]
+    /// Matches (colours alternate; match i plays seed + i).
+    #[arg(long, default_value_t = 40)]
     pub matches: usize,
     /// Playing time of each match (simulated seconds, two halves).
     #[arg(long, default_value_t = 300.0)]

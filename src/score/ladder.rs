@@ -45,7 +45,8 @@ pub struct LadderParams {
     pub bootstrap: Bootstrap,
     /// Where the round's logs are written.
     pub logs: PathBuf,
-    /// Keep the logs (else each round's are deleted once read).
+    /// Keep the logs (else each round's are deleted once read, and the directory at the end
+    /// when nothing else is in it).
     pub keep_logs: bool,
 }
 
@@ -173,6 +174,10 @@ pub fn train(
         };
         progress(&point);
         curve.push(point);
+    }
+    if !params.keep_logs {
+        // Only when empty: a directory the user also keeps other files in stays.
+        let _ = std::fs::remove_dir(&params.logs);
     }
     Ok((dqn, curve))
 }
@@ -334,7 +339,7 @@ pub fn curve_png(curve: &[RoundPoint], path: &Path) -> anyhow::Result<()> {
         })
         .collect();
     let sub = format!(
-        "points rate (won + drawn/2) / matches of each round's network, {} matches per opponent; last round: play only",
+        "points rate (won + drawn/2) / matches, {} matches per opponent; last round plays only",
         first.results.first().map_or(0, |r| r.matches)
     );
     crate::viz::curve::draw_lines(
@@ -366,6 +371,25 @@ mod tests {
     fn points_rate_counts_a_draw_as_half() {
         assert_eq!(results("press", 2, 2, 0).points_rate(), 0.75);
         assert_eq!(Results::default().points_rate(), 0.0);
+    }
+
+    #[test]
+    fn the_curve_is_drawn_with_a_line_per_opponent() {
+        let curve: Vec<RoundPoint> = (0..3)
+            .map(|round| RoundPoint {
+                round,
+                results: vec![results("press", round as u64, 1, 1), results("zone", 1, 1, 0)],
+                stats: OfflineStats::default(),
+                transitions: 10 * round,
+                mean_loss: Some(0.5),
+            })
+            .collect();
+        let path = std::env::temp_dir().join(format!("tikitaka-curve-{}.png", std::process::id()));
+        curve_png(&curve, &path).unwrap();
+        let bytes = std::fs::metadata(&path).unwrap().len();
+        let _ = std::fs::remove_file(&path);
+        assert!(bytes > 1000, "{bytes} bytes");
+        assert!(curve_png(&[], &path).is_err(), "nothing to draw is an error");
     }
 
     #[test]
