@@ -378,7 +378,10 @@ mod tests {
         let curve: Vec<RoundPoint> = (0..3)
             .map(|round| RoundPoint {
                 round,
-                results: vec![results("press", round as u64, 1, 1), results("zone", 1, 1, 0)],
+                results: vec![
+                    results("press", round as u64, 1, 1),
+                    results("zone", 1, 1, 0),
+                ],
                 stats: OfflineStats::default(),
                 transitions: 10 * round,
                 mean_loss: Some(0.5),
@@ -389,7 +392,10 @@ mod tests {
         let bytes = std::fs::metadata(&path).unwrap().len();
         let _ = std::fs::remove_file(&path);
         assert!(bytes > 1000, "{bytes} bytes");
-        assert!(curve_png(&[], &path).is_err(), "nothing to draw is an error");
+        assert!(
+            curve_png(&[], &path).is_err(),
+            "nothing to draw is an error"
+        );
     }
 
     #[test]
