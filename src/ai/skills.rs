@@ -702,6 +702,14 @@ mod tests {
         assert!(dir.x > 0.3, "still up the field: {dir:?}");
     }
 
+    /// Our keeper's command with nobody else on the field.
+    fn lone_keeper(keeper: &Robot, ball: &Ball) -> RobotCommand {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        goalie(&ctx, keeper, Some(ball), &[], &[], &ctx.limits, OUR_KEEPER)
+    }
+
     /// A keeper that runs into a still ball by its area's edge catches it on the dribbler,
     /// moving with it at the keeper's speed: it must go on and clear it, not let go of it as a
     /// fast ball going by (seed 102 at 197 s against `press`: it rolled out to an attacker).
@@ -721,15 +729,7 @@ mod tests {
             sliding: false,
         };
         assert!(ball.vel.norm() > KEEPER_SLOW_BALL);
-        let cmd = goalie(
-            &ctx,
-            &keeper,
-            Some(&ball),
-            &[],
-            &[],
-            &ctx.limits,
-            OUR_KEEPER,
-        );
+        let cmd = lone_keeper(&keeper, &ball);
         assert!(
             cmd.dribbler > 0.0 || cmd.kick.is_some(),
             "the keeper lets go of the ball on its dribbler: {cmd:?}"
@@ -741,9 +741,6 @@ mod tests {
     /// 132.6 s and 157 at 175.3 s against `press`: a goal each, 3 s later).
     #[test]
     fn keeper_meets_a_rebound_rolling_out_of_the_area() {
-        let config = Config::builtin().unwrap();
-        let field = Field::default();
-        let ctx = test_context(&config, &field);
         let keeper = Robot::at_rest(0, Vec2::new(-5.6, -0.3), 0.0);
         let ball = Ball {
             pos: Vec2::new(-5.4, -0.25),
@@ -751,15 +748,7 @@ mod tests {
             z: 0.0,
             sliding: false,
         };
-        let cmd = goalie(
-            &ctx,
-            &keeper,
-            Some(&ball),
-            &[],
-            &[],
-            &ctx.limits,
-            OUR_KEEPER,
-        );
+        let cmd = lone_keeper(&keeper, &ball);
         assert!(
             cmd.vel.x > 0.03 && cmd.dribbler > 0.0,
             "the keeper lets the rebound roll out: {cmd:?}"
@@ -771,21 +760,11 @@ mod tests {
     /// `press`: it lay there for over a second until an attacker shot from it).
     #[test]
     fn keeper_plays_a_still_ball_just_off_its_area() {
-        let config = Config::builtin().unwrap();
         let field = Field::default();
-        let ctx = test_context(&config, &field);
         let keeper = Robot::at_rest(0, Vec2::new(-5.6, 0.0), 0.0);
         let edge = -field.half_length + field.defense_depth;
         let ball = Ball::at_rest(Vec2::new(edge + 0.1, 0.07));
-        let cmd = goalie(
-            &ctx,
-            &keeper,
-            Some(&ball),
-            &[],
-            &[],
-            &ctx.limits,
-            OUR_KEEPER,
-        );
+        let cmd = lone_keeper(&keeper, &ball);
         assert!(cmd.vel.x > 0.03, "the keeper stays home: {cmd:?}");
     }
 

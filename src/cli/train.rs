@@ -149,11 +149,7 @@ pub fn ladder_cmd(a: LadderTrainArgs, config: &Config) -> anyhow::Result<()> {
         logs: a.logs.clone(),
         keep_logs: a.keep_logs,
     };
-    let bar = ProgressBar::new(a.rounds as u64 + 1);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} rounds {elapsed} {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = rounds_bar(a.rounds as u64 + 1);
     let (dqn, curve) = ladder::train(config, &params, &init, |p| {
         let all = ladder::total(&p.results);
         bar.set_message(format!(
@@ -212,11 +208,7 @@ pub fn selfplay_cmd(a: SelfplayArgs, config: &Config) -> anyhow::Result<()> {
         fit_steps: a.fit_steps,
         eval_episodes: a.eval_episodes,
     };
-    let bar = ProgressBar::new(a.rounds as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} rounds {elapsed} {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = rounds_bar(a.rounds as u64);
     let (dqn, curve) = selfplay::train(&config, &sp, |p| {
         bar.set_message(format!(
             "buffer {} loss {:.3} completed {:.3} threat {:.3}",
@@ -335,6 +327,16 @@ pub fn offline_cmd(a: OfflineArgs, config: &Config) -> anyhow::Result<()> {
         config.score.seed
     );
     Ok(())
+}
+
+/// The progress bar of a training that runs `rounds` rounds.
+fn rounds_bar(rounds: u64) -> ProgressBar {
+    let bar = ProgressBar::new(rounds);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} rounds {elapsed} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
 }
 
 fn mean(v: &[f32]) -> f32 {
