@@ -248,6 +248,51 @@ fn dribbler_keeps_the_ball_at_the_front_while_turning_slowly() {
 }
 
 #[test]
+fn a_slow_chip_kicked_with_the_dribbler_on_leaves_at_once() {
+    // As the leader does: walking forward with the ball on the dribbler, it chips at 2.9 m/s
+    // (2 m/s along the ground, slower than the roller's catch speed) and keeps the dribbler on.
+    let mut w = lone_robot(Vec2::new(0.0, 0.0));
+    let i = blue0(&w);
+    let walk = RobotInput {
+        vel: Vec2::new(0.5, 0.0),
+        dribbler: 1.0,
+        ..Default::default()
+    };
+    w.set_input(TeamColor::Blue, 0, walk);
+    for _ in 0..60 {
+        w.step();
+    }
+    assert_eq!(w.dribbling, Some(i), "holding the ball before the kick");
+    w.take_events();
+    let chip = Kick {
+        mode: KickMode::Chip,
+        speed: 2.9,
+    };
+    w.set_input(
+        TeamColor::Blue,
+        0,
+        RobotInput {
+            kick: Some(chip),
+            ..walk
+        },
+    );
+    w.step();
+    w.set_input(TeamColor::Blue, 0, walk);
+    for _ in 0..30 {
+        w.step();
+    }
+    let kicks = w
+        .take_events()
+        .iter()
+        .filter(|e| matches!(e, WorldEvent::Kick { .. }))
+        .count();
+    assert_eq!(kicks, 1, "one kick sends the ball away");
+    assert_eq!(w.dribbling, None, "the dribbler did not catch it again");
+    let ahead = (w.ball.pos - w.robots[i].pos).x;
+    assert!(ahead > 0.35, "the ball is {ahead} m ahead after 0.25 s");
+}
+
+#[test]
 fn ball_bounces_off_a_robot_with_restitution_and_off_the_walls() {
     let mut w = lone_robot(Vec2::new(0.0, 0.0));
     // Ball coming at the robot's back at 2 m/s.

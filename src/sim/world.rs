@@ -76,11 +76,20 @@ pub struct SimWorld {
     pub steps: u64,
     /// Index into `robots` of the robot holding the ball with its dribbler.
     pub dribbling: Option<usize>,
+    /// The robot that kicked last and when (s): its dribbler does not catch that ball again
+    /// at once ([`KICK_RELEASE`]).
+    last_kick: Option<(usize, f64)>,
     walls: Vec<Segment>,
     goal_walls: Vec<Segment>,
     events: Vec<WorldEvent>,
     rng: ChaCha8Rng,
 }
+
+/// How long (s) a kicker's dribbler leaves the ball it kicked alone: the kick's impulse beats
+/// the roller's grip, but a chip or a pass slower than the robot's catch speed (2 m/s relative)
+/// was otherwise caught again the next step while the dribbler still spun (a chip then took
+/// three or four kicks to leave, standing at the kicker while opponents closed in).
+const KICK_RELEASE: f64 = 0.1;
 
 /// The field a simulator division plays on.
 pub fn division_field(config: &Config) -> Field {
@@ -138,6 +147,7 @@ impl SimWorld {
             time: 0.0,
             steps: 0,
             dribbling: None,
+            last_kick: None,
             walls,
             goal_walls,
             events: Vec::new(),
@@ -295,7 +305,11 @@ impl SimWorld {
             }
             let ball_rel = (self.ball.vel - r.vel).norm();
             let holding = self.dribbling == Some(i);
+            let just_kicked = self
+                .last_kick
+                .is_some_and(|(k, t)| k == i && self.time - t < KICK_RELEASE);
             if r.input.dribbler > 0.0
+                && !just_kicked
                 && r.vel.norm() <= self.cfg.dribble_max_speed
                 && r.angular_vel.abs() <= self.cfg.dribble_max_turn
                 && (holding || ball_rel < 2.0)
@@ -343,6 +357,7 @@ impl SimWorld {
                 r.orientation,
             );
         self.ball.hops = 0;
+        self.last_kick = Some((i, self.time));
         match kick.mode {
             KickMode::Flat => {
                 self.ball.z = 0.0;
