@@ -85,11 +85,13 @@ pub struct SimWorld {
     rng: ChaCha8Rng,
 }
 
-/// How long (s) a kicker's dribbler leaves the ball it kicked alone: the kick's impulse beats
-/// the roller's grip, but a chip or a pass slower than the robot's catch speed (2 m/s relative)
-/// was otherwise caught again the next step while the dribbler still spun (a chip then took
-/// three or four kicks to leave, standing at the kicker while opponents closed in).
-const KICK_RELEASE: f64 = 0.1;
+/// How long (s) a kicker's dribbler leaves the ball it kicked alone, as grSim's does: after a
+/// kick its kicker stays in the kicking state for 10 of its 60 Hz steps and holds no ball
+/// meanwhile (src/robot.cpp `Kicker::step`). Without it a chip or a pass slower than the
+/// roller's catch speed (2 m/s relative) was caught again the next step while the dribbler
+/// still spun: a chip took three or four kicks to leave, standing at the kicker while
+/// opponents closed in.
+const KICK_RELEASE: f64 = 10.0 / 60.0;
 
 /// The field a simulator division plays on.
 pub fn division_field(config: &Config) -> Field {
