@@ -505,6 +505,9 @@ fn keeper_may_play(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
 /// plain one (towards the side of the field) is taken instead.
 const CLEARANCE_GAIN: f32 = 0.3;
 
+/// How far inside the lines (m) a keeper's clearance must come to rest.
+const KEEPER_CLEAR_REST_MARGIN: f32 = 0.3;
+
 /// The direction of the keeper's chip from `ball` at `speed`: towards the side of the field,
 /// unless an opponent waits where it comes down (by our defense area, where a chip at 4 m/s
 /// lands; 9 of 26 goals against `press` came 3–5 s after a keeper touch, shot from just outside
@@ -515,8 +518,14 @@ fn keeper_clearance(ctx: &SkillContext, ball: Vec2, speed: f32, opponents: &[Vec
     let side = if ball.y >= 0.0 { 1.0 } else { -1.0 };
     let plain = Vec2::new(1.0, 0.6 * side).normalize();
     let room = |dir: Vec2| {
-        let hops = crate::physics::ChipBall::kicked(&ctx.ball_params, ball, dir, speed).hops();
-        if hops.iter().any(|h| !f.contains(h.point, -0.1)) {
+        let chip = crate::physics::ChipBall::kicked(&ctx.ball_params, ball, dir, speed);
+        let hops = chip.hops();
+        // Where it comes to rest counts too: steep clearances landed in the field and rolled
+        // over the touch line (a free kick for them by our defense area; 5 of the 36 balls we
+        // sent out in 6 matches against `press`).
+        if hops.iter().any(|h| !f.contains(h.point, -0.1))
+            || !f.contains(chip.stop_pos(), -KEEPER_CLEAR_REST_MARGIN)
+        {
             return f32::NEG_INFINITY;
         }
         opponents
@@ -611,10 +620,14 @@ pub fn defender_spot(field: &Field, ball: Vec2, gap: f32, offset: f32) -> Vec2 {
         f32::INFINITY
     };
     let t = tx.min(ty);
-    let p = goal + dir * t;
+    let mut p = goal + dir * t;
     let tangent = if tx <= ty {
         Vec2::new(0.0, 1.0)
     } else {
+        // On a side edge: the pair stays whole in front of the goal line. Clamping each spot
+        // instead put two defenders 0.1 m apart by the corner, each inside the other's robot
+        // obstacle: both fled up the field just as a corner kick came along the line.
+        p.x = p.x.max(-field.half_length + 0.1 + offset.abs());
         Vec2::new(1.0, 0.0)
     };
     let mut q = p + tangent * offset * if tx <= ty { 1.0 } else { -dir.y.signum() };
@@ -661,6 +674,20 @@ mod tests {
         assert!(!f.in_our_defense_area(s, 0.1), "{s:?}");
     }
 
+    #[test]
+    fn the_defender_pair_stays_shoulder_to_shoulder_by_our_corner() {
+        // A corner kick: the ball-goal line leaves the area's side edge by the goal line.
+        let f = Field::default();
+        let ball = Vec2::new(-f.half_length + 0.2, -f.half_width + 0.2);
+        let a = defender_spot(&f, ball, 0.25, -0.1);
+        let b = defender_spot(&f, ball, 0.25, 0.1);
+        assert!((a - b).norm() > 0.19, "{a:?} {b:?}");
+        for s in [a, b] {
+            assert!(s.x >= -f.half_length + 0.1 - 1e-4, "{s:?}");
+            assert!(!f.in_our_defense_area(s, 0.2), "{s:?}");
+        }
+    }
+
     fn test_context<'a>(config: &'a Config, field: &'a Field) -> SkillContext<'a> {
         let period = 1.0 / 60.0;
         SkillContext {
@@ -700,6 +727,33 @@ mod tests {
             "lands at {lands:?}, the opponent waits at {waiting:?}"
         );
         assert!(dir.x > 0.3, "still up the field: {dir:?}");
+    }
+
+    /// From the side of the area, with the plain chip's landing taken, the keeper still keeps
+    /// the ball in play: a steeper chip that lands in the field but rolls over the touch line
+    /// is a free kick for them by our area.
+    #[test]
+    fn keeper_clearance_comes_to_rest_inside_the_field() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        let hl = field.half_length;
+        let ball = Vec2::new(-hl + 0.34, 1.7);
+        let chip = |d: Vec2| crate::physics::ChipBall::kicked(&ctx.ball_params, ball, d, 4.0);
+        let waiting = chip(keeper_clearance(&ctx, ball, 4.0, &[])).hops()[0].point;
+        // One where the plain chip lands, one in front of the area, one out by the touch line.
+        let opponents = [
+            waiting,
+            Vec2::new(-hl + 2.2, 0.5),
+            Vec2::new(-hl + 1.8, 3.0),
+        ];
+        let dir = keeper_clearance(&ctx, ball, 4.0, &opponents);
+        let rest = chip(dir).stop_pos();
+        assert!(
+            field.contains(rest, -0.3),
+            "rests at {rest:?} (dir {dir:?})"
+        );
+        assert!(dir.x > 0.3, "up the field: {dir:?}");
     }
 
     /// Our keeper's command with nobody else on the field.

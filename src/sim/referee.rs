@@ -566,6 +566,16 @@ impl GameController {
                 continue;
             };
             self.ball_max_z = 0.0;
+            if self.last_touch != Some((team, id)) {
+                tracing::trace!(
+                    "touch t={:.2} {team:?} {id} ball ({:.2},{:.2}) vel ({:.2},{:.2})",
+                    self.time,
+                    world.ball.pos.x,
+                    world.ball.pos.y,
+                    world.ball.vel.x,
+                    world.ball.vel.y
+                );
+            }
             self.last_touch = Some((team, id));
             if let Some(kicker) = self.set_piece_kicker {
                 if kicker != (team, id) {
@@ -593,6 +603,15 @@ impl GameController {
         let f = self.field;
         let br = self.ball_radius;
         let touched_by = self.last_touch.map(|(t, _)| t);
+        if ball.x.abs() > f.half_length + br || ball.y.abs() > f.half_width + br {
+            tracing::debug!(
+                "out t={:.2} ball ({:.2},{:.2}) last touch {:?}",
+                self.time,
+                ball.x,
+                ball.y,
+                self.last_touch
+            );
+        }
         if ball.x.abs() > f.half_length + br {
             let positive = ball.x > 0.0;
             let defender = if self.on_positive_half(TeamColor::Blue) == positive {
