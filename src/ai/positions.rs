@@ -5,14 +5,14 @@
 use super::roles::Slot;
 use super::rules::{clamp_to_situation, dodge_rolling_ball};
 use super::{
-    Context, DEFENDER_OFFSET, GUARD_OWN_AREA_MARGIN, MARKER_MIN_GAP, Situation, Team, guard,
-    skills, support,
+    Context, DEFENDER_OFFSET, DEFENSE_CLEARANCE, GUARD_OWN_AREA_MARGIN, MARKER_MIN_GAP,
+    STOP_DISTANCE, Situation, Team, guard, skills, support,
 };
 
 /// Supporters' points keep this far (m) outside both defense areas (as the shape's spots do).
 const SUPPORT_AREA_MARGIN: f32 = 0.4;
 use crate::command::RobotCommand;
-use crate::geometry::Vec2;
+use crate::geometry::{Field, Vec2};
 use crate::world::{Robot, World};
 use skills::{SkillContext, angle_of};
 
@@ -247,6 +247,12 @@ impl Team {
                         push(format!("marker{i}"), spot);
                     }
                 }
+                // Their free kick in our half: a wall on the line from the ball to our goal.
+                if ctx.situation == (Situation::FreeKick { ours: false }) {
+                    for (i, spot) in wall_spots(f, ball).into_iter().enumerate() {
+                        push(format!("wall{i}"), spot);
+                    }
+                }
                 // Supporters: spread over the opponent half, ahead of the ball.
                 let base_x = (ball.x + 1.5).clamp(-1.0, f.half_length - f.defense_depth - 0.6);
                 let spots = [
@@ -277,4 +283,31 @@ impl Team {
         slots.truncate(n);
         slots
     }
+}
+
+/// A free-kick wall's centre stands this far (m) from the ball: the STOP distance the guard
+/// keeps and a little more, so that the wall need not move when the kick is taken.
+const WALL_DISTANCE: f32 = STOP_DISTANCE + 0.2;
+
+/// The spots of a two-robot wall against a free kick from `ball` in our half: shoulder to
+/// shoulder across the line from the ball to our goal's centre, [`WALL_DISTANCE`] from the
+/// ball; none where it would stand in our defense area (the defenders and the keeper cover
+/// that) or off the field. Both goals in a grSim match against `press` came from their direct
+/// free kicks by our corner, with nobody between the ball and the goal.
+fn wall_spots(f: &Field, ball: Vec2) -> Vec<Vec2> {
+    if ball.x >= 0.0 {
+        return Vec::new();
+    }
+    let to_goal = f.our_goal() - ball;
+    if to_goal.norm() < 1e-3 {
+        return Vec::new();
+    }
+    let dir = to_goal.normalize();
+    let across = Vec2::new(-dir.y, dir.x);
+    let centre = ball + dir * WALL_DISTANCE;
+    [0.0f32]
+        .iter()
+        .map(|s| centre + across * (s * DEFENDER_OFFSET))
+        .filter(|p| !f.in_our_defense_area(*p, DEFENSE_CLEARANCE) && f.contains(*p, -0.1))
+        .collect()
 }

@@ -223,3 +223,28 @@ fn the_planner_does_not_pass_into_a_body_beside_the_ball() {
     );
     assert_eq!(blocked_with(true), 0);
 }
+
+/// Their free kick by our corner: one robot stands on the line from the ball to our goal,
+/// at the wall distance; in play nobody takes that role.
+#[test]
+fn a_wall_stands_between_their_free_kick_and_our_goal() {
+    let f = Field::default();
+    let ball = Vec2::new(-f.half_length + 0.2, -f.half_width + 0.2);
+    let w = world_with_ball(ball);
+    let mut team = Team::new(&Config::default());
+    team.tick(&w, &ctx(Situation::FreeKick { ours: false }));
+    let wall = team.roles.iter().find(|r| r.1.starts_with("wall"));
+    let Some((_, _, spot)) = wall else {
+        panic!("no wall: {:?}", team.roles);
+    };
+    let to_goal = (f.our_goal() - ball).normalize();
+    let along = (spot - ball).dot(&to_goal);
+    let off_line = (spot - ball - to_goal * along).norm();
+    assert!(off_line < 0.05, "{spot:?} is {off_line} m off the line");
+    assert!(
+        along > STOP_DISTANCE && along < STOP_DISTANCE + 0.4,
+        "{along} m out"
+    );
+    team.tick(&w, &ctx(Situation::Running));
+    assert!(!team.roles.iter().any(|r| r.1.starts_with("wall")));
+}

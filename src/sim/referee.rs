@@ -562,6 +562,23 @@ impl GameController {
     ) -> Option<(TeamColor, u32)> {
         let mut foul = None;
         for e in events {
+            if let WorldEvent::Kick {
+                team,
+                id,
+                mode,
+                speed,
+                dir,
+            } = *e
+            {
+                tracing::trace!(
+                    "kick t={:.2} {team:?} {id} {mode:?} {speed:.2} m/s dir ({:.2},{:.2}) from ({:.2},{:.2})",
+                    self.time,
+                    dir.x,
+                    dir.y,
+                    world.ball.pos.x,
+                    world.ball.pos.y
+                );
+            }
             let WorldEvent::Touch { team, id } = *e else {
                 continue;
             };
