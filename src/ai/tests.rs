@@ -248,3 +248,18 @@ fn a_wall_stands_between_their_free_kick_and_our_goal() {
     team.tick(&w, &ctx(Situation::Running));
     assert!(!team.roles.iter().any(|r| r.1.starts_with("wall")));
 }
+
+/// A kick from our corner that hits the wall robot's front bounces up the field, not back
+/// along the goal line.
+#[test]
+fn a_wall_robot_turns_its_front_to_send_a_blocked_kick_up_the_field() {
+    let f = Field::default();
+    let ball = Vec2::new(-f.half_length + 0.2, -f.half_width + 0.2);
+    let wall = ball + (f.our_goal() - ball).normalize() * 0.9;
+    let face = positions::wall_face(wall, ball);
+    let n = Vec2::new(face.cos(), face.sin());
+    let incoming = (wall - ball).normalize();
+    assert!(n.dot(&-incoming) > 0.7, "still faces the ball: {face}");
+    let out = incoming - n * (2.0 * incoming.dot(&n));
+    assert!(out.x > 0.3, "bounces {out:?}");
+}
