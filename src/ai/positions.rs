@@ -110,7 +110,7 @@ impl Team {
             }
             self.roles.push((r.id, name.clone(), target));
             let face = if name.starts_with("wall") {
-                wall_face(r.pos, ball_pos)
+                skills::deflecting_face(r.pos, ball_pos)
             } else {
                 angle_of(ball_pos - r.pos)
             };
@@ -308,17 +308,4 @@ fn wall_spots(f: &Field, ball: Vec2) -> Vec<Vec2> {
         .map(|s| centre + across * (s * DEFENDER_OFFSET))
         .filter(|p| !f.in_our_defense_area(*p, DEFENSE_CLEARANCE) && f.contains(*p, -0.1))
         .collect()
-}
-
-/// Most a wall robot turns its front (rad) away from facing the ball.
-const WALL_TILT_MAX: f32 = 0.7;
-
-/// Where a wall robot at `pos` faces: towards the ball, turned by up to [`WALL_TILT_MAX`] so
-/// that a kick bouncing off its flat front goes up the field (a flat front reflects the ball
-/// at twice its tilt), not back along the line it came: by our corner that line runs along the
-/// goal line, and a blocked kick went out for another corner.
-pub(super) fn wall_face(pos: Vec2, ball: Vec2) -> f32 {
-    let to_ball = angle_of(ball - pos);
-    let tilt = (skills::wrap(0.0 - to_ball) / 2.0).clamp(-WALL_TILT_MAX, WALL_TILT_MAX);
-    to_ball + tilt
 }

@@ -492,6 +492,20 @@ pub fn goalie(
     )
 }
 
+/// Most a blocking robot turns its front (rad) away from facing the ball.
+const DEFLECT_TILT_MAX: f32 = 0.7;
+
+/// Where a robot at `pos` that blocks a kick from `ball` faces: towards the ball, turned by up
+/// to [`DEFLECT_TILT_MAX`] so that a ball bouncing off its flat front goes up the field (a flat
+/// front reflects the ball at twice its tilt), not back along the line it came. A free-kick
+/// wall by our corner stands on a line along the goal line, and a kick it blocked face on went
+/// out for another corner.
+pub fn deflecting_face(pos: Vec2, ball: Vec2) -> f32 {
+    let to_ball = angle_of(ball - pos);
+    let tilt = (wrap(0.0 - to_ball) / 2.0).clamp(-DEFLECT_TILT_MAX, DEFLECT_TILT_MAX);
+    to_ball + tilt
+}
+
 /// Whether the keeper plays a ball by its defense area instead of guarding the goal: a slow
 /// ball, or one on its own dribbler however fast the keeper carries it. A keeper that ran into
 /// a still ball caught it moving with it at ~0.7 m/s; taking that for a pass going by, it let

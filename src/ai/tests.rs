@@ -256,7 +256,7 @@ fn a_wall_robot_turns_its_front_to_send_a_blocked_kick_up_the_field() {
     let f = Field::default();
     let ball = Vec2::new(-f.half_length + 0.2, -f.half_width + 0.2);
     let wall = ball + (f.our_goal() - ball).normalize() * 0.9;
-    let face = positions::wall_face(wall, ball);
+    let face = skills::deflecting_face(wall, ball);
     let n = Vec2::new(face.cos(), face.sin());
     let incoming = (wall - ball).normalize();
     assert!(n.dot(&-incoming) > 0.7, "still faces the ball: {face}");
