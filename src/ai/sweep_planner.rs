@@ -8,11 +8,10 @@ use super::attack::{Decision, PassKick, PassPlanner, lane_blocked, shot_score};
 use super::skills::best_shot;
 use super::view::{FeasiblePoint, ShownFeasible};
 use crate::command::Kick;
-use crate::config::{Config, KickMode};
-use crate::geometry::{Field, Vec2};
+use crate::config::Config;
+use crate::geometry::Vec2;
 use crate::pass::pipeline::{Delivery, Finished, SweepPipeline};
 use crate::pass::{Cacop, Frame, Sweeper, provisional_score, reference};
-use crate::physics::{BallParams, ChipBall, StraightBall};
 use crate::world::World;
 
 /// Ranks CACOPs; higher is better.
@@ -67,27 +66,6 @@ impl CacopScorer for TeamScorer {
 const MAX_ARRIVAL_SPEED: f32 = 3.5;
 /// Shortest pass worth playing (m).
 const MIN_PASS_DISTANCE: f32 = 0.7;
-
-/// Whether a pass from `origin` (`mode`, `dir`, `speed`), touched by nobody, comes to rest
-/// before a touch line and our goal line: a pass that the receiver misses (or that bounces
-/// off it) should not be a free kick for them. Of our balls sent out against `press`, one in
-/// seven was a pass that rolled on over a line. Over their goal line it may roll: that is a
-/// goal kick far from our goal, and forbidding it cost forward passes (seeds 101..500 against
-/// `press`: 168 / 189 / 43 with it, 188 / 172 / 40 without).
-fn missed_pass_stays_in(
-    field: &Field,
-    params: &BallParams,
-    origin: Vec2,
-    mode: KickMode,
-    dir: Vec2,
-    speed: f32,
-) -> bool {
-    let rest = match mode {
-        KickMode::Flat => StraightBall::kicked(params, origin, dir * speed).stop_pos(),
-        KickMode::Chip => ChipBall::kicked(params, origin, dir, speed).stop_pos(),
-    };
-    rest.y.abs() <= field.half_width && rest.x >= -field.half_length
-}
 
 /// How old (s) a finished sweep may be when a tick uses it, and how far (m) the ball may have
 /// moved since: beyond either the sweep is done again for the world of now.
@@ -154,21 +132,10 @@ impl SweepPassPlanner {
     ) -> Option<(Decision, f32)> {
         let origin = world.ball?.pos;
         let speed_scale = config.kick.flat_max_speed;
-        let params = config.ball_params();
         let playable: Vec<Cacop> = cacops
             .into_iter()
             .filter(|c| c.features.ball_speed * speed_scale <= MAX_ARRIVAL_SPEED)
             .filter(|c| (Vec2::new(c.point[0], c.point[1]) - origin).norm() >= MIN_PASS_DISTANCE)
-            .filter(|c| {
-                missed_pass_stays_in(
-                    &world.field,
-                    &params,
-                    origin,
-                    c.action.mode,
-                    c.action.dir,
-                    c.action.speed,
-                )
-            })
             .filter(|c| {
                 !config.pass.body_check
                     || !lane_blocked(
@@ -300,27 +267,5 @@ impl PassPlanner for SweepPassPlanner {
 
     fn feasible(&self) -> Option<&ShownFeasible> {
         Some(&self.shown)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A hard pass towards a touch line rolls out if missed: not played; the same towards
-    /// their goal line, or a short one, is.
-    #[test]
-    fn a_missed_pass_must_not_roll_over_a_touch_line() {
-        let config = Config::builtin().unwrap();
-        let params = config.ball_params();
-        let f = Field::default();
-        let from = Vec2::new(-2.0, f.half_width - 1.5);
-        let up = Vec2::new(0.0, 1.0);
-        let stays = |mode, dir, speed| missed_pass_stays_in(&f, &params, from, mode, dir, speed);
-        assert!(!stays(KickMode::Flat, up, 6.5));
-        assert!(!stays(KickMode::Chip, up, 5.0));
-        assert!(stays(KickMode::Flat, up, 1.0));
-        assert!(stays(KickMode::Flat, Vec2::new(1.0, 0.0), 6.5));
-        assert!(!stays(KickMode::Flat, Vec2::new(-1.0, 0.0), 6.5));
     }
 }
