@@ -247,8 +247,8 @@ impl Team {
                 }
                 // Their free kick in our half: a wall on the line from the ball to our goal.
                 if ctx.situation == (Situation::FreeKick { ours: false }) {
-                    for (i, spot) in wall_spots(f, ball).into_iter().enumerate() {
-                        push(format!("wall{i}"), spot);
+                    if let Some(spot) = wall_spot(f, ball) {
+                        push("wall0".into(), spot);
                     }
                 }
                 // Supporters: spread over the opponent half, ahead of the ball.
@@ -287,25 +287,17 @@ impl Team {
 /// keeps and a little more, so that the wall need not move when the kick is taken.
 const WALL_DISTANCE: f32 = STOP_DISTANCE + 0.2;
 
-/// The spots of a two-robot wall against a free kick from `ball` in our half: shoulder to
-/// shoulder across the line from the ball to our goal's centre, [`WALL_DISTANCE`] from the
-/// ball; none where it would stand in our defense area (the defenders and the keeper cover
-/// that) or off the field. Both goals in a grSim match against `press` came from their direct
-/// free kicks by our corner, with nobody between the ball and the goal.
-fn wall_spots(f: &Field, ball: Vec2) -> Vec<Vec2> {
-    if ball.x >= 0.0 {
-        return Vec::new();
-    }
+/// The spot of a one-robot wall against a free kick from `ball` in our half: on the line from
+/// the ball to our goal's centre, [`WALL_DISTANCE`] from the ball; none where it would stand in
+/// our defense area (the defenders and the keeper cover that) or off the field. Both goals in a
+/// grSim match against `press` came from their direct free kicks by our corner, with nobody
+/// between the ball and the goal. A second robot beside it sent more balls out (7.2 a match
+/// against 5.0 on seeds 101..300 against `press`) and won fewer (docs/history.md).
+fn wall_spot(f: &Field, ball: Vec2) -> Option<Vec2> {
     let to_goal = f.our_goal() - ball;
-    if to_goal.norm() < 1e-3 {
-        return Vec::new();
+    if ball.x >= 0.0 || to_goal.norm() < 1e-3 {
+        return None;
     }
-    let dir = to_goal.normalize();
-    let across = Vec2::new(-dir.y, dir.x);
-    let centre = ball + dir * WALL_DISTANCE;
-    [0.0f32]
-        .iter()
-        .map(|s| centre + across * (s * DEFENDER_OFFSET))
-        .filter(|p| !f.in_our_defense_area(*p, DEFENSE_CLEARANCE) && f.contains(*p, -0.1))
-        .collect()
+    let spot = ball + to_goal.normalize() * WALL_DISTANCE;
+    (!f.in_our_defense_area(spot, DEFENSE_CLEARANCE) && f.contains(spot, -0.1)).then_some(spot)
 }
