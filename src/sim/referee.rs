@@ -622,7 +622,7 @@ impl GameController {
         let touched_by = self.last_touch.map(|(t, _)| t);
         if ball.x.abs() > f.half_length + br || ball.y.abs() > f.half_width + br {
             tracing::debug!(
-                "out t={:.2} ball ({:.2},{:.2}) last touch {:?}",
+                "out t={:.2} ball ({:.2},{:.2}) last touch {:?} (a goal, too)",
                 self.time,
                 ball.x,
                 ball.y,
