@@ -502,7 +502,7 @@ const DEFLECT_TILT_MAX: f32 = 0.7;
 /// out for another corner.
 pub fn deflecting_face(pos: Vec2, ball: Vec2) -> f32 {
     let to_ball = angle_of(ball - pos);
-    let tilt = (wrap(0.0 - to_ball) / 2.0).clamp(-DEFLECT_TILT_MAX, DEFLECT_TILT_MAX);
+    let tilt = (wrap(-to_ball) / 2.0).clamp(-DEFLECT_TILT_MAX, DEFLECT_TILT_MAX);
     to_ball + tilt
 }
 

@@ -620,7 +620,9 @@ impl GameController {
         let f = self.field;
         let br = self.ball_radius;
         let touched_by = self.last_touch.map(|(t, _)| t);
-        if ball.x.abs() > f.half_length + br || ball.y.abs() > f.half_width + br {
+        let over_goal_line = ball.x.abs() > f.half_length + br;
+        let over_touch_line = ball.y.abs() > f.half_width + br;
+        if over_goal_line || over_touch_line {
             tracing::debug!(
                 "out t={:.2} ball ({:.2},{:.2}) last touch {:?} (a goal, too)",
                 self.time,
@@ -629,7 +631,7 @@ impl GameController {
                 self.last_touch
             );
         }
-        if ball.x.abs() > f.half_length + br {
+        if over_goal_line {
             let positive = ball.x > 0.0;
             let defender = if self.on_positive_half(TeamColor::Blue) == positive {
                 TeamColor::Blue
@@ -661,7 +663,7 @@ impl GameController {
             self.stop(AfterStop::FreeKick(team, spot));
             return;
         }
-        if ball.y.abs() > f.half_width + br {
+        if over_touch_line {
             self.log(RefEventKind::BallOut {
                 line: Line::Touch,
                 last_touch: touched_by,
