@@ -2,8 +2,8 @@
 //! profile (`config/grsim.toml`) must answer it like grSim's measured table (protocols.md, "How
 //! grSim behaves") and, where grSim is at hand, like grSim itself: ball stop distances within
 //! 3 % at 1, 2, 4 and 6 m/s and stop times within 3 % from 2 m/s, the robot's plateau within
-//! 3 % and its acceleration to 6 m/s (capped at 5) within 5 %, a 3 m/s flat kick's speed 0.1 s
-//! later within 5 %.
+//! 3 % and its acceleration to 6 m/s (capped at 5) within 5 %, how far flat kicks of 2 to 6 m/s
+//! have gone after a second within 4 % and a 3 m/s kick's speed 0.1 s later within 5 %.
 //!
 //! Each probe takes about 50 s of wall time (it runs in real time). grSim is found as in
 //! `grsim_match.rs`; our simulator runs on ports of its own.
@@ -14,11 +14,16 @@ use common::{GrSim, ports_config};
 use serde_json::Value;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
+use std::sync::Mutex;
 use tikitaka::cli::probe::GRSIM_BALL;
 
 fn grsim_profile() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/grsim.toml")
 }
+
+/// One probe at a time: each runs in real time, and a second one beside it (its simulator,
+/// its tracker) loads the two cores that grSim's physics and our measurements need.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 fn probe(configs: &[&PathBuf]) -> Value {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_tikitaka"));
@@ -68,6 +73,7 @@ fn f(v: &Value, key: &str) -> f64 {
 
 #[test]
 fn our_simulator_answers_the_probe_like_grsims_table() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let r = probe_our_simulator("probe-table", 43300);
     eprintln!("our simulator: {r}");
     let ball = r["ball"].as_array().expect("ball probes");
@@ -101,6 +107,7 @@ fn our_simulator_answers_the_probe_like_grsims_table() {
 
 #[test]
 fn grsim_and_our_simulator_answer_the_probe_alike() {
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let Some(_grsim) = GrSim::start("probe") else {
         return;
     };
@@ -139,9 +146,9 @@ fn grsim_and_our_simulator_answer_the_probe_alike() {
             close(f(&o, "plateau"), f(&g, "plateau"), 0.03),
             "ours {o}, grSim {g}"
         );
-        // The slope comes from the tracked speed between 20 and 80 % of the plateau: the ramp
-        // to 1 m/s lasts a quarter second, too few frames (grSim gave 3.2 and 3.9 m/s² in two
-        // runs); the ramp to 5 m/s gave 3.83–4.02 in grSim's runs, so 5 %.
+        // The slope comes from the robot's detections on the simulator's clock, between 20 and
+        // 80 % of the plateau: the ramp to 1 m/s lasts a quarter second, too few frames
+        // (grSim gave 4.14 and 4.38 m/s²); the ramp to 5 m/s gave 4.14–4.16 in grSim's runs.
         if f(&g, "command") > 2.0 {
             assert!(
                 close(f(&o, "acceleration"), f(&g, "acceleration"), 0.05),
@@ -149,9 +156,24 @@ fn grsim_and_our_simulator_answer_the_probe_alike() {
             );
         }
     }
-    let (g, o) = pairs("kick")[0].clone();
-    assert!(
-        close(f(&o, "speed_after_0_1_s"), f(&g, "speed_after_0_1_s"), 0.05),
-        "3 m/s kick: ours {o}, grSim {g}"
-    );
+    for (g, o) in pairs("kick") {
+        // How far a flat kick has gone after a second: the kicker's loss and the slide
+        // together. grSim repeats itself to the millimetre; ours is 0–3.5 % short (its one
+        // slide fit is harder than grSim's below 6 m/s); with the old kicker (0.97 of the
+        // command) it was 2–5.6 % short.
+        assert!(
+            close(
+                f(&o, "distance_after_1_s"),
+                f(&g, "distance_after_1_s"),
+                0.04
+            ),
+            "ours {o}, grSim {g}"
+        );
+        if f(&g, "command") == 3.0 {
+            assert!(
+                close(f(&o, "speed_after_0_1_s"), f(&g, "speed_after_0_1_s"), 0.05),
+                "3 m/s kick: ours {o}, grSim {g}"
+            );
+        }
+    }
 }

@@ -10,8 +10,8 @@
 //!   where and when it stops, the roll deceleration fitted to the end of the roll and the slide
 //!   (deceleration, switch speed) that make up the rest of that distance and time;
 //! - drives blue robot 0 forward at 1 and 6 m/s: its plateau speed and acceleration;
-//! - kicks flat at 3 and 6 m/s (commanded, as sent to the simulator): the ball's speed 0.1 s
-//!   after it leaves;
+//! - kicks flat at 2 to 6 m/s (commanded, as sent to the simulator): the ball's speed 0.1 s
+//!   after it leaves and how far it is 0.5 and 1 s after, on the simulator's clock;
 //! - chips 3 m/s along, 3 m/s up: where and when the ball comes to rest.
 //!
 //! A probe takes about a minute of wall time. Nothing else may play meanwhile.
@@ -71,6 +71,8 @@ pub struct RobotProbe {
 pub struct KickProbe {
     pub command: f32,
     pub speed_after_0_1_s: f32,
+    pub distance_after_0_5_s: f32,
+    pub distance_after_1_s: f32,
 }
 
 #[derive(Debug, Clone, serde::Serialize)]
@@ -103,6 +105,11 @@ struct Link {
     /// Every ball detection (the most confident one of each camera frame): the camera's
     /// capture time (s) and the position (m). Raw, so the fits see the ball and not our filter.
     raw_ball: Vec<(f64, Vec2)>,
+    /// Every detection of blue robot 0: capture time (s, the simulator's clock) and position
+    /// (m). The robot's speed is measured from these, on the simulator's clock, so that a
+    /// loaded machine (late datagrams, a simulator a little slower than real time) does not
+    /// bend the slope.
+    raw_robot: Vec<(f64, Vec2)>,
 }
 
 impl Link {
@@ -114,13 +121,18 @@ impl Link {
             sim,
             started: Instant::now(),
             raw_ball: Vec::new(),
+            raw_robot: Vec::new(),
         })
     }
 
     /// Reads everything vision has sent; true when a new detection frame came.
     fn pump(&mut self) -> anyhow::Result<bool> {
         let raw = &mut self.raw_ball;
+        let raw_robot = &mut self.raw_robot;
         let fresh = self.vision.pump(|d| {
+            if let Some(r) = d.robots_blue.iter().find(|r| r.robot_id == Some(0)) {
+                raw_robot.push((d.t_capture, Vec2::new(r.x, r.y) / 1000.0));
+            }
             if let Some(b) = d
                 .balls
                 .iter()
@@ -146,8 +158,10 @@ impl Link {
         }
     }
 
-    /// Runs for `seconds`, sending `command(t)` for blue robot 0 every frame (t from the
-    /// start), and calls `each(t, world)` on every new vision frame.
+    /// Runs for `seconds`, sending `command(t)` for blue robot 0 twice a frame (t from the
+    /// start), and calls `each(t, world)` on every new vision frame. Twice, because grSim
+    /// zeroes the wheels of a robot without a command in a physics step: at one packet a
+    /// frame, a late one on a busy machine would show up as a slower robot.
     fn run(
         &mut self,
         seconds: f64,
@@ -155,7 +169,7 @@ impl Link {
         mut each: impl FnMut(f64, &World),
     ) -> anyhow::Result<()> {
         let start = Instant::now();
-        let period = Duration::from_secs_f64(1.0 / 60.0);
+        let period = Duration::from_secs_f64(1.0 / 120.0);
         let mut next = start;
         while start.elapsed().as_secs_f64() < seconds {
             if self.pump()? {
@@ -370,35 +384,11 @@ pub fn probe(config: &Config) -> anyhow::Result<ProbeReport> {
         link.place(config, robot_start, Vec2::new(0.0, 2.0), Vec2::zeros());
         link.run(0.5, |_| Some(drive(0.0, 0.0, 0.0)), |_, _| {})?;
         let on = 2.0;
-        let mut speeds = Vec::new();
-        link.run(
-            on + 1.5,
-            |t| Some(drive(if t < on { v } else { 0.0 }, 0.0, 0.0)),
-            |t, w| {
-                if let Some(r) = w.ours.iter().find(|r| r.id == 0)
-                    && t < on
-                {
-                    speeds.push((t, r.vel.norm()));
-                }
-            },
-        )?;
-        let mut tail: Vec<f32> = speeds
-            .iter()
-            .filter(|&&(t, _)| t > on - 0.4)
-            .map(|&(_, s)| s)
-            .collect();
-        tail.sort_by(f32::total_cmp);
-        let plateau = tail.get(tail.len() / 2).copied().unwrap_or(0.0);
-        let at = |f: f32| {
-            speeds
-                .iter()
-                .find(|&&(_, s)| s >= f * plateau)
-                .map(|&(t, _)| t)
-        };
-        let acceleration = match (at(0.2), at(0.8)) {
-            (Some(a), Some(b)) if b > a => 0.6 * plateau / (b - a) as f32,
-            _ => f32::NAN,
-        };
+        link.raw_robot.clear();
+        link.run(on, |_| Some(drive(v, 0.0, 0.0)), |_, _| {})?;
+        let speeds = speeds_from_track(&std::mem::take(&mut link.raw_robot));
+        link.run(1.5, |_| Some(drive(0.0, 0.0, 0.0)), |_, _| {})?;
+        let (plateau, acceleration) = plateau_and_slope(&speeds);
         robot.push(RobotProbe {
             command: v,
             plateau,
@@ -410,22 +400,28 @@ pub fn probe(config: &Config) -> anyhow::Result<ProbeReport> {
     let kicker = Vec2::new(-hl + 1.5, -1.5);
     let at_plate = kicker + Vec2::new(0.0805 + 0.0215 + 0.002, 0.0);
     let mut kick = Vec::new();
-    for k in [3.0f32, 6.0] {
-        let track = kick_track(&mut link, config, kicker, at_plate, k, 0.0, 1.0)?;
-        let d = ball_track(&track, at_plate);
-        let t0 = d.iter().find(|&&(_, x)| x > 0.005).map(|&(t, _)| t);
-        let speed = t0.and_then(|t0| {
-            let a = track.iter().find(|&&(t, _)| t >= t0 + 0.1)?;
-            let b = track.iter().find(|&&(t, _)| t >= a.0 + 0.05)?;
+    for k in [2.0f32, 3.0, 4.0, 5.0, 6.0] {
+        let (_, raw) = kick_track(&mut link, config, kicker, at_plate, k, 0.0, 1.3)?;
+        // On the simulator's clock, from the first frame that shows the ball moving.
+        let t0 = raw
+            .iter()
+            .find(|&&(_, p)| (p - at_plate).norm() > 0.005)
+            .map(|&(t, _)| t);
+        let at = |dt: f64| t0.and_then(|t0| raw.iter().find(|&&(t, _)| t >= t0 + dt).copied());
+        let speed = at(0.1).and_then(|a| {
+            let b = raw.iter().find(|&&(t, _)| t >= a.0 + 0.05)?;
             Some((b.1 - a.1).norm() / (b.0 - a.0) as f32)
         });
+        let far = |dt: f64| at(dt).map_or(0.0, |(_, p)| (p - at_plate).norm());
         kick.push(KickProbe {
             command: k,
             speed_after_0_1_s: speed.unwrap_or(0.0),
+            distance_after_0_5_s: far(0.5),
+            distance_after_1_s: far(1.0),
         });
     }
 
-    let track = kick_track(&mut link, config, kicker, at_plate, 3.0, 3.0, 5.0)?;
+    let (track, _) = kick_track(&mut link, config, kicker, at_plate, 3.0, 3.0, 5.0)?;
     let d = ball_track(&track, at_plate);
     let chip = d
         .iter()
@@ -448,7 +444,72 @@ pub fn probe(config: &Config) -> anyhow::Result<ProbeReport> {
     })
 }
 
-/// Puts blue 0 at `robot` with the ball at `ball`, kicks once and tracks the ball.
+/// Detections of one object sorted by capture time, the cameras' views of one instant averaged.
+fn merge_cameras(track: &[(f64, Vec2)]) -> Vec<(f64, Vec2)> {
+    let mut sorted = track.to_vec();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut merged: Vec<(f64, Vec2, u32)> = Vec::new();
+    for (t, p) in sorted {
+        match merged.last_mut() {
+            Some((tl, sum, n)) if (t - *tl).abs() < 1e-4 => {
+                *sum += p;
+                *n += 1;
+            }
+            _ => merged.push((t, p, 1)),
+        }
+    }
+    merged
+        .into_iter()
+        .map(|(t, sum, n)| (t, sum / n as f32))
+        .collect()
+}
+
+/// Speeds along a track of (capture time, position): central differences over about 0.1 s,
+/// so that a linear ramp keeps its timing.
+fn speeds_from_track(track: &[(f64, Vec2)]) -> Vec<(f64, f32)> {
+    let points = merge_cameras(track);
+    const HALF: usize = 3;
+    (HALF..points.len().saturating_sub(HALF))
+        .filter_map(|i| {
+            let (a, b) = (points[i - HALF], points[i + HALF]);
+            let dt = b.0 - a.0;
+            (dt > 1e-3).then(|| (0.5 * (a.0 + b.0), (b.1 - a.1).norm() / dt as f32))
+        })
+        .collect()
+}
+
+/// The plateau (median speed of the last 0.4 s) and the slope between 20 and 80 % of it.
+fn plateau_and_slope(speeds: &[(f64, f32)]) -> (f32, f32) {
+    let Some(&(end, _)) = speeds.last() else {
+        return (0.0, f32::NAN);
+    };
+    let mut tail: Vec<f32> = speeds
+        .iter()
+        .filter(|&&(t, _)| t > end - 0.4)
+        .map(|&(_, s)| s)
+        .collect();
+    tail.sort_by(f32::total_cmp);
+    let plateau = tail.get(tail.len() / 2).copied().unwrap_or(0.0);
+    // The first crossing of `f` × plateau, interpolated between the frames around it.
+    let at = |f: f32| {
+        let level = f * plateau;
+        let i = speeds.iter().position(|&(_, s)| s >= level)?;
+        let (t1, s1) = speeds[i];
+        Some(match i.checked_sub(1).map(|j| speeds[j]) {
+            Some((t0, s0)) if s1 > s0 => t0 + (t1 - t0) * f64::from((level - s0) / (s1 - s0)),
+            _ => t1,
+        })
+    };
+    let slope = match (at(0.2), at(0.8)) {
+        (Some(a), Some(b)) if b > a => 0.6 * plateau / (b - a) as f32,
+        _ => f32::NAN,
+    };
+    (plateau, slope)
+}
+
+/// Puts blue 0 at `robot` with the ball at `ball`, kicks once and tracks the ball: as our
+/// tracker saw it (arrival time, position) and as the cameras did (capture time, position,
+/// cameras merged).
 fn kick_track(
     link: &mut Link,
     config: &Config,
@@ -457,11 +518,12 @@ fn kick_track(
     along: f32,
     up: f32,
     seconds: f64,
-) -> anyhow::Result<Vec<(f64, Vec2)>> {
+) -> anyhow::Result<(Vec<(f64, Vec2)>, Vec<(f64, Vec2)>)> {
     link.place(config, robot, ball, Vec2::zeros());
     link.run(0.6, |_| Some(drive(0.0, 0.0, 0.0)), |_, _| {})?;
     let mut sent = false;
     let mut track = Vec::new();
+    let mark = link.raw_ball.len();
     link.run(
         seconds,
         |_| {
@@ -479,7 +541,7 @@ fn kick_track(
             }
         },
     )?;
-    Ok(track)
+    Ok((track, merge_cameras(&link.raw_ball[mark..])))
 }
 
 pub fn run(args: &ProbeArgs, config: &Config) -> anyhow::Result<()> {
@@ -509,8 +571,8 @@ pub fn run(args: &ProbeArgs, config: &Config) -> anyhow::Result<()> {
     }
     for k in &r.kick {
         println!(
-            "flat kick commanded {:.0} m/s: ball at {:.2} m/s 0.1 s after",
-            k.command, k.speed_after_0_1_s
+            "flat kick commanded {:.0} m/s: ball at {:.2} m/s 0.1 s after, {:.2} m out after 0.5 s, {:.2} m after 1 s",
+            k.command, k.speed_after_0_1_s, k.distance_after_0_5_s, k.distance_after_1_s
         );
     }
     if let Some(c) = &r.chip {
@@ -524,4 +586,33 @@ pub fn run(args: &ProbeArgs, config: &Config) -> anyhow::Result<()> {
         r.vision_frames, r.bad_datagrams
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ramp_seen_by_two_cameras_gives_its_slope_and_plateau() {
+        // 4 m/s² from rest to 5 m/s, then 5 m/s; 60 frames a second, each seen twice (two
+        // cameras, a millimetre apart), arriving in any order.
+        let position = |t: f64| -> f64 {
+            let ramp = 5.0 / 4.0;
+            if t < ramp {
+                2.0 * t * t
+            } else {
+                2.0 * ramp * ramp + 5.0 * (t - ramp)
+            }
+        };
+        let mut track = Vec::new();
+        for k in (0..120).rev() {
+            let t = 0.013 + k as f64 / 60.0;
+            let x = position(t) as f32;
+            track.push((t, Vec2::new(x, 0.0)));
+            track.push((t, Vec2::new(x, 0.001)));
+        }
+        let (plateau, slope) = plateau_and_slope(&speeds_from_track(&track));
+        assert!((plateau - 5.0).abs() < 0.01, "plateau {plateau}");
+        assert!((slope - 4.0).abs() < 0.04, "slope {slope}");
+    }
 }

@@ -278,6 +278,16 @@ fn stamp(
     input: RobotInput,
 ) {
     if let Some(i) = world.robot_index(team, id) {
+        let mut input = input;
+        // grSim fires a kick as the packet arrives; here the newest packet of a step wins,
+        // so a kick in an earlier packet of the same step is kept, not overwritten by a
+        // later one without it (two packets can land in one step on a busy machine).
+        if input.kick.is_none()
+            && let Some(earlier) = &inputs[i]
+            && earlier.since == world.time
+        {
+            input.kick = earlier.input.kick;
+        }
         inputs[i] = Some(Inputs {
             input,
             since: world.time,
@@ -465,5 +475,47 @@ fn robot_feedback(world: &SimWorld, team: TeamColor) -> RobotControlResponse {
     RobotControlResponse {
         errors: Vec::new(),
         feedback,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::proto::{GrSimCommands, GrSimRobotCommand};
+
+    fn command(kick: f32) -> GrSimPacket {
+        GrSimPacket {
+            commands: Some(GrSimCommands {
+                timestamp: 0.0,
+                isteamyellow: false,
+                robot_commands: vec![GrSimRobotCommand {
+                    id: 0,
+                    kickspeedx: kick,
+                    kickspeedz: 0.0,
+                    veltangent: 0.5,
+                    velnormal: 0.0,
+                    velangular: 0.0,
+                    spinner: false,
+                    wheelsspeed: false,
+                    ..Default::default()
+                }],
+            }),
+            replacement: None,
+        }
+    }
+
+    #[test]
+    fn a_kick_survives_a_later_packet_of_the_same_step_but_not_the_next_step() {
+        let config = Config::default();
+        let mut world = SimWorld::new(&config, 1);
+        let mut inputs: Vec<Option<Inputs>> = world.robots.iter().map(|_| None).collect();
+        let i = world.robot_index(TeamColor::Blue, 0).expect("blue 0");
+        apply_grsim(&mut world, &mut inputs, &command(3.0));
+        apply_grsim(&mut world, &mut inputs, &command(0.0));
+        let kept = inputs[i].as_ref().expect("an input").input.kick;
+        assert!(kept.is_some_and(|k| k.speed == 3.0), "{kept:?}");
+        world.time += 1.0 / 60.0;
+        apply_grsim(&mut world, &mut inputs, &command(0.0));
+        assert!(inputs[i].as_ref().expect("an input").input.kick.is_none());
     }
 }
