@@ -16,6 +16,7 @@
 
 use super::simlink::{VisionIn, grsim_command_socket};
 use crate::config::{Config, TeamColor};
+use crate::geometry::Vec2;
 use crate::io::multicast::{Endpoint, sender_std};
 use crate::proto::{GrSimBallReplacement, GrSimPacket, GrSimReplacement, GrSimRobotReplacement};
 use crate::sim::referee::{FoulKind, GameController, RefAction, RefEvent, RefEventKind};
@@ -31,6 +32,82 @@ pub const CONTACT_MARGIN: f32 = 0.012;
 
 /// Without a single vision frame for this long the referee gives up with an error.
 const NO_VISION_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// A ball replacement is sent again this often until vision shows the ball at its target.
+const PLACEMENT_RESEND: Duration = Duration::from_millis(500);
+/// At most this many sends of one replacement.
+const PLACEMENT_TRIES: u32 = 10;
+/// A ball seen this close (m) to a replacement's target has been put there.
+const PLACED_WITHIN: f32 = 0.15;
+/// While the ball is in play but not seen, the game controller waits this long before it
+/// judges the last picture again (its rules would read a stale ball: in grSim a shot flew
+/// out of the cameras' view behind the goal, the first replacement did not take, and the
+/// stale ball behind the goal line was a second goal at the next kickoff).
+const BALL_LOST_GRACE: Duration = Duration::from_secs(3);
+
+/// A ball replacement that vision has not yet shown carried out.
+#[derive(Debug, Clone, Copy)]
+struct PendingPlacement {
+    target: Vec2,
+    last_sent: Instant,
+    tries: u32,
+}
+
+impl PendingPlacement {
+    fn sent(target: Vec2, now: Instant) -> Self {
+        Self {
+            target,
+            last_sent: now,
+            tries: 1,
+        }
+    }
+
+    /// The target to send again now, if any; `None` in `slot` once the ball is seen there
+    /// or the tries are spent. A ball seen elsewhere while in play is play, not a failed
+    /// replacement: nothing is sent then.
+    fn due(
+        slot: &mut Option<Self>,
+        ball: Option<Vec2>,
+        in_play: bool,
+        now: Instant,
+    ) -> Option<Vec2> {
+        let p = slot.as_mut()?;
+        if ball.is_some_and(|b| (b - p.target).norm() <= PLACED_WITHIN) {
+            *slot = None;
+            return None;
+        }
+        if (in_play && ball.is_some()) || now.duration_since(p.last_sent) < PLACEMENT_RESEND {
+            return None;
+        }
+        if p.tries >= PLACEMENT_TRIES {
+            tracing::warn!(
+                "the ball was not seen at ({:.2}, {:.2}) after {} replacements",
+                p.target.x,
+                p.target.y,
+                p.tries
+            );
+            *slot = None;
+            return None;
+        }
+        p.tries += 1;
+        p.last_sent = now;
+        Some(p.target)
+    }
+}
+
+/// Whether the game controller's command has the ball in play (or about to be). Ours sends
+/// no indirect free kicks (deprecated by the league).
+fn ball_in_play(command: i32) -> bool {
+    use crate::proto::referee::Command as C;
+    [
+        C::NormalStart,
+        C::ForceStart,
+        C::DirectFreeYellow,
+        C::DirectFreeBlue,
+    ]
+    .iter()
+    .any(|c| *c as i32 == command)
+}
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct RefereeArgs {
@@ -247,6 +324,8 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
     let (mut commands_sent, mut placements) = (0u64, 0u64);
     let mut logged = 0;
     let mut viewer = crate::view::Viewer::start(&config.view, "referee");
+    let mut pending_placement: Option<PendingPlacement> = None;
+    let mut ball_lost_since: Option<Instant> = None;
     let ball_params = config.ball_params();
     while !gc.is_over() && started.elapsed().as_secs_f64() < limit {
         anyhow::ensure!(
@@ -263,12 +342,36 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
         // The clock runs only with a picture: without vision the game waits (HALT is sent).
         if saw_vision {
             let tracked = vision.world();
-            let events = mirror.update(&tracked, time, ball_radius);
-            let actions = gc.update(&mirror.world, &events);
-            for e in &gc.events[logged..] {
-                tracing::info!("{}", describe(e, &mirror.world));
+            let now = Instant::now();
+            let ball = tracked.ball.map(|b| b.pos);
+            if ball.is_some() {
+                ball_lost_since = None;
+            } else {
+                ball_lost_since.get_or_insert(now);
             }
-            logged = gc.events.len();
+            let in_play = ball_in_play(gc.message().command);
+            // A ball in play that vision has lost is not judged from its last picture for a
+            // while (the clock stops with it).
+            let judge = !in_play
+                || ball_lost_since.is_none_or(|t| now.duration_since(t) >= BALL_LOST_GRACE);
+            let mut actions = Vec::new();
+            if judge {
+                let events = mirror.update(&tracked, time, ball_radius);
+                actions = gc.update(&mirror.world, &events);
+                for e in &gc.events[logged..] {
+                    tracing::info!("{}", describe(e, &mirror.world));
+                }
+                logged = gc.events.len();
+            }
+            let again = PendingPlacement::due(&mut pending_placement, ball, in_play, now);
+            if let Some(target) = again {
+                tracing::info!(
+                    "ball not seen at ({:.2}, {:.2}) yet: replacement sent again",
+                    target.x,
+                    target.y
+                );
+                actions.push(RefAction::PlaceBall(target));
+            }
             for action in actions {
                 if args.no_replacement {
                     continue;
@@ -278,6 +381,11 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
                     tracing::warn!("replacement to {sim_addr} failed: {e}");
                 } else {
                     placements += 1;
+                }
+                if let RefAction::PlaceBall(target) = action
+                    && Some(target) != again
+                {
+                    pending_placement = Some(PendingPlacement::sent(target, now));
                 }
             }
         }
@@ -409,7 +517,56 @@ pub fn print(r: &RefereeReport) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Vec2;
+
+    #[test]
+    fn a_replacement_is_sent_again_until_the_ball_is_seen_at_its_target() {
+        let t0 = Instant::now();
+        let target = Vec2::zeros();
+        let behind_the_goal = Some(Vec2::new(8.7, 0.0));
+        let mut p = Some(PendingPlacement::sent(target, t0));
+        let at = |ms: u64| t0 + Duration::from_millis(ms);
+        assert_eq!(
+            PendingPlacement::due(&mut p, None, false, at(100)),
+            None,
+            "too soon"
+        );
+        assert_eq!(
+            PendingPlacement::due(&mut p, None, false, at(600)),
+            Some(target)
+        );
+        assert_eq!(
+            PendingPlacement::due(&mut p, behind_the_goal, false, at(1200)),
+            Some(target),
+            "seen elsewhere during a stoppage: again"
+        );
+        assert_eq!(
+            PendingPlacement::due(&mut p, behind_the_goal, true, at(1800)),
+            None,
+            "seen elsewhere in play: that is play"
+        );
+        assert!(p.is_some());
+        assert_eq!(
+            PendingPlacement::due(&mut p, Some(Vec2::new(0.1, 0.0)), false, at(2400)),
+            None
+        );
+        assert!(p.is_none(), "seen at the target: done");
+        let mut q = Some(PendingPlacement::sent(target, t0));
+        let sends = (1..=30)
+            .filter(|k| PendingPlacement::due(&mut q, None, false, at(600 * k)).is_some())
+            .count();
+        assert_eq!(sends as u32, PLACEMENT_TRIES - 1, "then it gives up");
+        assert!(q.is_none());
+    }
+
+    #[test]
+    fn free_kicks_and_starts_have_the_ball_in_play_stoppages_do_not() {
+        use crate::proto::referee::Command as C;
+        assert!(ball_in_play(C::NormalStart as i32));
+        assert!(ball_in_play(C::DirectFreeBlue as i32));
+        assert!(!ball_in_play(C::Stop as i32));
+        assert!(!ball_in_play(C::PrepareKickoffYellow as i32));
+        assert!(!ball_in_play(C::BallPlacementBlue as i32));
+    }
 
     #[test]
     fn a_robot_at_the_ball_touches_it_once_until_it_lets_go() {

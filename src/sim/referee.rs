@@ -623,12 +623,18 @@ impl GameController {
         let over_goal_line = ball.x.abs() > f.half_length + br;
         let over_touch_line = ball.y.abs() > f.half_width + br;
         if over_goal_line || over_touch_line {
+            let between_posts = over_goal_line && ball.y.abs() < f.goal_width / 2.0;
             tracing::debug!(
-                "out t={:.2} ball ({:.2},{:.2}) last touch {:?} (a goal, too)",
+                "out t={:.2} ball ({:.2},{:.2}) last touch {:?}{}",
                 self.time,
                 ball.x,
                 ball.y,
-                self.last_touch
+                self.last_touch,
+                if between_posts {
+                    " (between the posts: a goal if it stayed low)"
+                } else {
+                    ""
+                }
             );
         }
         if over_goal_line {
