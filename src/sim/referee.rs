@@ -701,6 +701,7 @@ impl GameController {
     }
 
     fn foul(&mut self, team: TeamColor, robot: u32, kind: FoulKind) {
+        tracing::debug!("foul t={:.2} {team:?} {robot} {}", self.time, kind.name());
         self.teams[team_index(team)].fouls += 1;
         self.log(RefEventKind::Foul { team, robot, kind });
     }
@@ -734,6 +735,13 @@ impl GameController {
                 self.teams[ti].in_defense[idx] = inside;
                 if inside && !was {
                     let ball = world.ball.pos;
+                    tracing::debug!(
+                        "in a defense area t={:.2} {team:?} {} at ({:.2},{:.2})",
+                        self.time,
+                        r.id,
+                        r.pos.x,
+                        r.pos.y
+                    );
                     match self.pusher_of(world, r) {
                         Some((t, id)) => self.stopping_foul(t, id, FoulKind::Pushing, ball),
                         None => self.stopping_foul(team, r.id, FoulKind::DefenseArea, ball),
