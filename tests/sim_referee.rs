@@ -307,6 +307,53 @@ fn a_robot_pushed_into_a_defense_area_is_not_at_fault_its_pusher_is() {
 }
 
 #[test]
+fn without_heights_a_shot_into_the_goal_counts_and_a_ball_seen_behind_it_went_over() {
+    // Judged as from SSL-Vision (no z): a flat shot that stays in the goal is a goal.
+    let mut s = Script::new();
+    s.gc.judge_goals_without_heights();
+    s.kickoff();
+    s.world.teleport_ball(Vec2::new(3.0, 0.2), Vec2::zeros());
+    s.kick(TeamColor::Blue, 4, Vec2::new(1.0, 0.0), KickMode::Flat, 5.0);
+    s.until(Command::Stop);
+    let ev = s.new_events();
+    assert_eq!(
+        ev[0],
+        RefEventKind::Goal {
+            by: TeamColor::Blue
+        },
+        "{ev:?}"
+    );
+
+    // A ball seen crossing between the posts and then 2.7 m behind the goal line flew over
+    // the goal: out over the goal line, no goal.
+    let mut s = Script::new();
+    s.gc.judge_goals_without_heights();
+    s.kickoff();
+    let hl = s.world.field.half_length;
+    for x in [hl - 0.1, hl + 0.05, hl + 0.4, hl + 1.2, hl + 2.7] {
+        s.world.ball.pos = Vec2::new(x, 0.1);
+        s.world.time += 1.0 / 60.0;
+        s.gc.update(&s.world, &[]);
+    }
+    let ev = s.new_events();
+    assert!(
+        !ev.iter().any(|e| matches!(e, RefEventKind::Goal { .. })),
+        "{ev:?}"
+    );
+    assert!(
+        ev.iter().any(|e| matches!(
+            e,
+            RefEventKind::BallOut {
+                line: Line::Goal,
+                ..
+            }
+        )),
+        "{ev:?}"
+    );
+    assert_eq!(s.gc.score(TeamColor::Blue), 0);
+}
+
+#[test]
 fn stop_speed_and_distance_fouls_are_counted_once_per_robot() {
     let mut s = Script::new();
     s.kickoff();

@@ -309,6 +309,9 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
         ball_radius,
         sim_world.body.radius,
     );
+    // Vision gives no heights: a goal is a ball that stays in the goal, not one that flies
+    // over it.
+    gc.judge_goals_without_heights();
     let mut mirror = Mirror {
         world: sim_world,
         touching: BTreeSet::new(),

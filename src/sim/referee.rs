@@ -19,6 +19,12 @@ const STOP_DISTANCE: f32 = 0.5;
 const BALL_MOVED: f32 = 0.05;
 const PLACEMENT_TOLERANCE: f32 = 0.15;
 const MAX_GOAL_HEIGHT: f32 = 0.15;
+/// Without ball heights ([`GameController::judge_goals_without_heights`]) a ball between the
+/// posts is a goal once it has stayed this long (s) within the goal's depth...
+const GOAL_CONFIRM: f64 = 0.25;
+/// ...and not one if it is seen this far (m) behind the goal's back: it went over the goal
+/// (in grSim a shot was seen 2.7 m behind the goal line a second after crossing it).
+const GOAL_BEHIND_MARGIN: f32 = 0.15;
 const LINE_MARGIN: f32 = 0.2;
 /// Robots closer than two radii plus this (m) are in contact.
 const PUSH_CONTACT: f32 = 0.01;
@@ -77,7 +83,8 @@ pub enum RefEventKind {
     Goal {
         by: TeamColor,
     },
-    /// A ball in the goal that does not count (it flew above 0.15 m since the last touch).
+    /// A ball between the posts that does not count: it flew above 0.15 m since the last
+    /// touch, or (judged without heights) it was seen behind the goal, over it.
     GoalDisallowed {
         against: TeamColor,
     },
@@ -209,6 +216,12 @@ pub struct GameController {
     /// the double touch; before, the kick is still going on).
     ball_left_kicker: bool,
     ball_max_z: f32,
+    /// Goals are judged by where the ball goes after the line, not by its height (see
+    /// [`GameController::judge_goals_without_heights`]).
+    goals_without_heights: bool,
+    /// A ball that crossed between the posts at this time, against this defender, not yet
+    /// a goal (only when judging without heights).
+    goal_pending: Option<(f64, TeamColor)>,
     progress_at: Vec2,
     progress_time: f64,
     time: f64,
@@ -276,6 +289,8 @@ impl GameController {
             set_piece_kicker: None,
             ball_left_kicker: false,
             ball_max_z: 0.0,
+            goals_without_heights: false,
+            goal_pending: None,
             progress_at: Vec2::zeros(),
             progress_time: 0.0,
             time: 0.0,
@@ -344,7 +359,15 @@ impl GameController {
         self.log(RefEventKind::Stage(s));
     }
 
+    /// For a picture without ball heights (SSL-Vision and grSim leave `z` unset): a ball that
+    /// crosses the goal line between the posts is a goal only once it has stayed within the
+    /// goal's depth for [`GOAL_CONFIRM`]; seen further behind, it went over the goal and is out.
+    pub fn judge_goals_without_heights(&mut self) {
+        self.goals_without_heights = true;
+    }
+
     fn stop(&mut self, then: AfterStop) {
+        self.goal_pending = None;
         self.phase = Phase::Stop {
             until: self.time + self.cfg.stop_seconds as f64,
             then,
@@ -637,6 +660,19 @@ impl GameController {
                 }
             );
         }
+        let mut over_the_goal = false;
+        if let Some((since, defender)) = self.goal_pending {
+            if ball.x.abs() > f.half_length + f.goal_depth + GOAL_BEHIND_MARGIN {
+                self.goal_pending = None;
+                over_the_goal = true;
+            } else if self.time - since >= GOAL_CONFIRM {
+                // In the goal (or bounced back out of it off the back wall).
+                self.goal(defender, actions);
+                return;
+            } else {
+                return;
+            }
+        }
         if over_goal_line {
             let positive = ball.x > 0.0;
             let defender = if self.on_positive_half(TeamColor::Blue) == positive {
@@ -645,12 +681,12 @@ impl GameController {
                 TeamColor::Yellow
             };
             if ball.y.abs() < f.goal_width / 2.0 {
-                if self.ball_max_z <= MAX_GOAL_HEIGHT {
-                    let by = defender.other();
-                    self.teams[team_index(by)].score += 1;
-                    self.log(RefEventKind::Goal { by });
-                    actions.push(RefAction::PlaceBall(Vec2::zeros()));
-                    self.stop(AfterStop::Kickoff(defender));
+                if self.ball_max_z <= MAX_GOAL_HEIGHT && !over_the_goal {
+                    if self.goals_without_heights {
+                        self.goal_pending = Some((self.time, defender));
+                    } else {
+                        self.goal(defender, actions);
+                    }
                     return;
                 }
                 self.log(RefEventKind::GoalDisallowed { against: defender });
@@ -683,6 +719,16 @@ impl GameController {
             self.defense_area_fouls(world);
             self.keeper_holding(world);
         }
+    }
+
+    /// A goal against `defender`: kickoff for it from the centre.
+    fn goal(&mut self, defender: TeamColor, actions: &mut Vec<RefAction>) {
+        self.goal_pending = None;
+        let by = defender.other();
+        self.teams[team_index(by)].score += 1;
+        self.log(RefEventKind::Goal { by });
+        actions.push(RefAction::PlaceBall(Vec2::zeros()));
+        self.stop(AfterStop::Kickoff(defender));
     }
 
     /// A free-kick spot for a ball at `p`: inside the field by 0.2 m and out of both defense
