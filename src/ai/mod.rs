@@ -93,6 +93,13 @@ const SET_PIECE_BALL_CLEARANCE: f32 = 0.4;
 const KEEPER_KICK_REACH: f32 = 0.45;
 /// The kicker of a set piece keeps this far from the ball until another robot touched it.
 const NO_TOUCH_BALL_CLEARANCE: f32 = 0.3;
+/// Another robot's centre this close (m) to the ball has touched it, which lifts our
+/// set-piece kicker's double-touch ban: contact with a robot's round side (0.09 + the ball's
+/// 0.0215) and 15 mm for vision. A stricter 5 mm (below our referee's 12 mm) cost goals at
+/// home (seeds 1..40 against the baseline 115 : 0 against 127 : 0): a kicker kept off a ball
+/// that a side touch had freed. In grSim a teammate 0.13 m from the ball of our corner did not
+/// count, yet the kicker's next touch was a double touch there (a lead).
+const OTHER_TOUCH_WITHIN: f32 = 0.09 + skills::BALL_RADIUS + 0.015;
 /// What the rule guard enforces, centre distances: the ball's 0.5 m with the body outside it
 /// too, our defense area with the whole body outside, theirs untouched.
 const GUARD_BALL_DISTANCE: f32 = 0.5 + 0.09;
@@ -298,6 +305,9 @@ impl Team {
             }
             if matches!(ctx.situation, Situation::Stop | Situation::Halt) {
                 self.pass = None;
+                // A stoppage ends any double-touch ban: the next set piece has its own kicker
+                // (a ban left over kept the next kicker from being banned at all).
+                self.no_touch = None;
             }
             if !matches!(ctx.situation, Situation::Running) {
                 self.set_piece_ball = world.ball.map(|b| b.pos);
@@ -411,7 +421,7 @@ impl Team {
             .filter(|r| {
                 r.id != kicker || world.theirs.iter().any(|t| t.id == r.id && t.pos == r.pos)
             })
-            .any(|r| (r.pos - ball.pos).norm() < 0.09 + skills::BALL_RADIUS + 0.015);
+            .any(|r| (r.pos - ball.pos).norm() < OTHER_TOUCH_WITHIN);
         if touched_by_other {
             self.no_touch = None;
         }

@@ -263,3 +263,31 @@ fn a_wall_robot_turns_its_front_to_send_a_blocked_kick_up_the_field() {
     let out = incoming - n * (2.0 * incoming.dot(&n));
     assert!(out.x > 0.3, "bounces {out:?}");
 }
+
+#[test]
+fn the_kickers_ban_lifts_once_another_robot_touched_the_ball() {
+    let mut w = world_with_ball(Vec2::new(2.0, 0.0));
+    let mut team = Team::new(&Config::default());
+    team.no_touch = Some(3);
+    // A teammate passing 0.13 m from the ball (as by our corner in grSim): not a touch.
+    w.ours[1].pos = Vec2::new(2.0, 0.13);
+    team.update_no_touch(&w);
+    assert_eq!(team.no_touch, Some(3));
+    // An opponent with the ball at its front (0.073 + 0.0215): a touch.
+    w.theirs[2].pos = Vec2::new(2.095, 0.0);
+    team.update_no_touch(&w);
+    assert_eq!(team.no_touch, None);
+}
+
+#[test]
+fn a_stoppage_ends_the_last_kickers_ban() {
+    let w = world_with_ball(Vec2::new(2.0, 0.0));
+    let mut team = Team::new(&Config::default());
+    team.tick(&w, &ctx(Situation::Running));
+    team.no_touch = Some(3);
+    team.tick(&w, &ctx(Situation::Stop));
+    assert_eq!(
+        team.no_touch, None,
+        "the next set piece's kicker must be banned in turn"
+    );
+}
