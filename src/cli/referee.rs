@@ -95,20 +95,6 @@ impl PendingPlacement {
     }
 }
 
-/// Whether the game controller's command has the ball in play (or about to be). Ours sends
-/// no indirect free kicks (deprecated by the league).
-fn ball_in_play(command: i32) -> bool {
-    use crate::proto::referee::Command as C;
-    [
-        C::NormalStart,
-        C::ForceStart,
-        C::DirectFreeYellow,
-        C::DirectFreeBlue,
-    ]
-    .iter()
-    .any(|c| *c as i32 == command)
-}
-
 #[derive(Debug, Clone, clap::Args)]
 pub struct RefereeArgs {
     /// Playing time (wall-clock seconds of the two halves; stoppages and the break on top).
@@ -352,7 +338,7 @@ pub fn referee(args: &RefereeArgs, config: &Config) -> anyhow::Result<RefereeRep
             } else {
                 ball_lost_since.get_or_insert(now);
             }
-            let in_play = ball_in_play(gc.message().command);
+            let in_play = gc.ball_in_play();
             // A ball in play that vision has lost is not judged from its last picture for a
             // while (the clock stops with it).
             let judge = !in_play
@@ -559,16 +545,6 @@ mod tests {
             .count();
         assert_eq!(sends as u32, PLACEMENT_TRIES - 1, "then it gives up");
         assert!(q.is_none());
-    }
-
-    #[test]
-    fn free_kicks_and_starts_have_the_ball_in_play_stoppages_do_not() {
-        use crate::proto::referee::Command as C;
-        assert!(ball_in_play(C::NormalStart as i32));
-        assert!(ball_in_play(C::DirectFreeBlue as i32));
-        assert!(!ball_in_play(C::Stop as i32));
-        assert!(!ball_in_play(C::PrepareKickoffYellow as i32));
-        assert!(!ball_in_play(C::BallPlacementBlue as i32));
     }
 
     #[test]

@@ -645,8 +645,8 @@ impl GameController {
         let touched_by = self.last_touch.map(|(t, _)| t);
         let over_goal_line = ball.x.abs() > f.half_length + br;
         let over_touch_line = ball.y.abs() > f.half_width + br;
+        let between_posts = over_goal_line && ball.y.abs() < f.goal_width / 2.0;
         if over_goal_line || over_touch_line {
-            let between_posts = over_goal_line && ball.y.abs() < f.goal_width / 2.0;
             tracing::debug!(
                 "out t={:.2} ball ({:.2},{:.2}) last touch {:?}{}",
                 self.time,
@@ -680,7 +680,7 @@ impl GameController {
             } else {
                 TeamColor::Yellow
             };
-            if ball.y.abs() < f.goal_width / 2.0 {
+            if between_posts {
                 if self.ball_max_z <= MAX_GOAL_HEIGHT && !over_the_goal {
                     if self.goals_without_heights {
                         self.goal_pending = Some((self.time, defender));
@@ -723,7 +723,6 @@ impl GameController {
 
     /// A goal against `defender`: kickoff for it from the centre.
     fn goal(&mut self, defender: TeamColor, actions: &mut Vec<RefAction>) {
-        self.goal_pending = None;
         let by = defender.other();
         self.teams[team_index(by)].score += 1;
         self.log(RefEventKind::Goal { by });

@@ -275,10 +275,9 @@ fn stamp(
     world: &SimWorld,
     team: TeamColor,
     id: u32,
-    input: RobotInput,
+    mut input: RobotInput,
 ) {
     if let Some(i) = world.robot_index(team, id) {
-        let mut input = input;
         // grSim fires a kick as the packet arrives; here the newest packet of a step wins,
         // so a kick in an earlier packet of the same step is kept, not overwritten by a
         // later one without it (two packets can land in one step on a busy machine).
