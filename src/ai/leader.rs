@@ -35,11 +35,14 @@ impl Team {
                 }
             }
         }
-        // Balls inside a defense area are the keeper's (ours) or out of reach (theirs).
+        // Balls inside a defense area are the keeper's (ours) or out of reach (theirs); so are
+        // those just off ours that the keeper plays (`skills::keeper_plays_off_its_area`).
         let f = &world.field;
         let placing = matches!(ctx.situation, Situation::Placement { .. });
+        let keeper = world.our_robot(ctx.goalie);
         if !placing
-            && (f.in_our_defense_area(ball.pos, skills::KEEPER_BALL_MARGIN)
+            && (f.in_our_defense_area(ball.pos, 0.0)
+                || skills::keeper_plays_off_its_area(skill, keeper, ball)
                 || f.in_their_defense_area(ball.pos, 0.05))
         {
             return None;

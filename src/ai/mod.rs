@@ -148,8 +148,9 @@ pub struct Team {
     held: Option<(u32, Decision, f64)>,
     /// What each robot did last tick: (id, role, target), for tests and tracing.
     pub roles: Vec<(u32, String, Vec2)>,
-    /// `TIKITAKA_TRACE_ROBOT=id` prints that robot's role, target and command every tick.
-    trace_robot: Option<u32>,
+    /// `TIKITAKA_TRACE_ROBOT=id[,id…]` (or `all`) prints those robots' roles, targets and
+    /// commands every tick, to stderr.
+    trace_robot: Option<TraceRobots>,
     /// The referee's designated position (normalized frame) while one is announced: during a
     /// STOP before a free kick the ball will be placed there (by a team or by hand).
     designated: Option<Vec2>,
@@ -226,7 +227,7 @@ impl Team {
             roles: Vec::new(),
             trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT")
                 .ok()
-                .and_then(|v| v.parse().ok()),
+                .and_then(|v| TraceRobots::parse(&v)),
             designated: None,
             place_holding: None,
             threats: threats::Threats::new(config),
@@ -378,19 +379,21 @@ impl Team {
             escape_ball_circle(world, ball.pos, goalie_id, &skill, &mut out);
         }
         self.guard(world, ctx, goalie_id, &skill, &mut out);
-        if let Some(id) = self.trace_robot {
-            let robot = world.our_robot(id);
-            let role = self.roles.iter().find(|r| r.0 == id);
-            let cmd = out.iter().find(|c| c.id == id);
-            eprintln!(
-                "trace t={:.2} {:?} robot {id} at {:?} role {:?} cmd {:?} ball {:?}",
-                world.time,
-                ctx.situation,
-                robot.map(|r| (r.pos.x, r.pos.y, r.orientation)),
-                role.map(|r| (&r.1, r.2.x, r.2.y)),
-                cmd.map(|c| (c.vel.x, c.vel.y, c.kick.is_some(), c.dribbler)),
-                world.ball.map(|b| (b.pos.x, b.pos.y, b.vel.x, b.vel.y))
-            );
+        if let Some(which) = &self.trace_robot {
+            for robot in world.ours.iter().filter(|r| which.wants(r.id)) {
+                let id = robot.id;
+                let role = self.roles.iter().find(|r| r.0 == id);
+                let cmd = out.iter().find(|c| c.id == id);
+                eprintln!(
+                    "trace t={:.2} {:?} robot {id} at {:?} role {:?} cmd {:?} ball {:?}",
+                    world.time,
+                    ctx.situation,
+                    (robot.pos.x, robot.pos.y, robot.orientation),
+                    role.map(|r| (&r.1, r.2.x, r.2.y)),
+                    cmd.map(|c| (c.vel.x, c.vel.y, c.kick.is_some(), c.dribbler)),
+                    world.ball.map(|b| (b.pos.x, b.pos.y, b.vel.x, b.vel.y))
+                );
+            }
         }
         Commands { robots: out }
     }
@@ -424,6 +427,31 @@ impl Team {
             .any(|r| (r.pos - ball.pos).norm() < OTHER_TOUCH_WITHIN);
         if touched_by_other {
             self.no_touch = None;
+        }
+    }
+}
+
+/// Which robots `TIKITAKA_TRACE_ROBOT` traces.
+#[derive(Clone, Debug, PartialEq)]
+enum TraceRobots {
+    All,
+    Ids(Vec<u32>),
+}
+
+impl TraceRobots {
+    /// `all`, or ids separated by commas; `None` for anything else.
+    fn parse(text: &str) -> Option<Self> {
+        if text.trim() == "all" {
+            return Some(Self::All);
+        }
+        let ids: Option<Vec<u32>> = text.split(',').map(|t| t.trim().parse().ok()).collect();
+        ids.filter(|v| !v.is_empty()).map(Self::Ids)
+    }
+
+    fn wants(&self, id: u32) -> bool {
+        match self {
+            Self::All => true,
+            Self::Ids(ids) => ids.contains(&id),
         }
     }
 }

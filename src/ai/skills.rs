@@ -311,7 +311,14 @@ pub fn receive(
     } else {
         Vec2::zeros()
     };
-    let goal = point + back * ctx.touch_distance();
+    let mut goal = point + back * ctx.touch_distance();
+    // Meet it inside the lines: a ball met where it crosses one is already out. In grSim a
+    // defender that met a slow ball rolling to our goal line stood beyond the line, and the
+    // ball went out for a corner.
+    let f = ctx.field;
+    let r = ctx.config.robot.radius;
+    goal.x = goal.x.clamp(-f.half_length + r, f.half_length - r);
+    goal.y = goal.y.clamp(-f.half_width + r, f.half_width - r);
     let mut cmd = go_to(ctx, robot, goal, face, obstacles, limits);
     cmd.dribbler = 1.0;
     cmd
@@ -380,21 +387,26 @@ pub const KEEPER_BALL_MARGIN: f32 = 0.15;
 /// How far a keeper goes for the ball. Ours meets rebounds in its area and plays balls up to
 /// [`KEEPER_BALL_MARGIN`] off it; the sparring teams' keepers stay on their line as the ladder
 /// issue describes them (they play only slow balls up to 0.05 m off the area, and, like ours,
-/// a ball they carry).
+/// a ball they carry). Ours also splits the goal's angle ([`keeper_spot`]); theirs stand on
+/// the line to the goal's centre ([`centre_line_spot`]), so the ladder's yardstick stays what
+/// it was measured with (their keepers given ours saved 40 % more of our shots: docs/history.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KeeperReach {
     pub margin: f32,
     pub meets_rebounds: bool,
+    pub splits_angle: bool,
 }
 
 pub const OUR_KEEPER: KeeperReach = KeeperReach {
     margin: KEEPER_BALL_MARGIN,
     meets_rebounds: true,
+    splits_angle: true,
 };
 
 pub const LINE_KEEPER: KeeperReach = KeeperReach {
     margin: 0.05,
     meets_rebounds: false,
+    splits_angle: false,
 };
 /// A ball in our defense area slower than this (m/s) is the keeper's to play.
 pub const KEEPER_SLOW_BALL: f32 = 0.6;
@@ -437,9 +449,23 @@ pub fn goalie(
             } else {
                 0.0
             };
-            let k = ((robot.pos - ball.pos).dot(&path) / path.norm_squared().max(1e-6))
-                .clamp(0.0, k_front.clamp(0.0, 1.0));
-            let mut target = ball.pos + path * k;
+            let along = |p: Vec2| (p - ball.pos).dot(&path) / path.norm_squared().max(1e-6);
+            let block = reach
+                .splits_angle
+                .then(|| post_to_post_block(ctx, ball.pos, keeper_spot(ctx, ball.pos)))
+                .flatten();
+            let mut target = match block {
+                // From a tight angle the keeper already stands by the near post: it steps onto
+                // the path there, a little on the goal's side of it, so the ball glances off
+                // into the field (met with its centre on the field side of the path, the ball
+                // went off the keeper's back into the goal in grSim).
+                Some(block) => {
+                    let mut p = ball.pos + path * along(block).clamp(0.0, 1.0);
+                    p.x = (p.x - 0.02).max(-f.half_length + 0.03);
+                    p
+                }
+                None => ball.pos + path * along(robot.pos).clamp(0.0, k_front.clamp(0.0, 1.0)),
+            };
             target.x = target.x.min(-f.half_length + f.defense_depth - 0.12);
             target.y = target
                 .y
@@ -481,7 +507,11 @@ pub fn goalie(
         return receive(ctx, robot, ball, &[], limits);
     }
     // Otherwise: on the line from the goal centre towards the ball.
-    let target = keeper_spot(ctx, ball.pos);
+    let target = if reach.splits_angle {
+        keeper_spot(ctx, ball.pos)
+    } else {
+        centre_line_spot(ctx, ball.pos)
+    };
     go_to(
         ctx,
         robot,
@@ -513,6 +543,17 @@ pub fn deflecting_face(pos: Vec2, ball: Vec2) -> f32 {
 /// 57 s and 102 at 197 s against `press`, both goals).
 fn keeper_may_play(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
     ball.vel.norm() < KEEPER_SLOW_BALL || ball_at_kicker(ctx, robot, ball)
+}
+
+/// Whether a ball just outside our defense area (within [`KEEPER_BALL_MARGIN`]) is the
+/// keeper's to play, so field robots leave it alone: a slow one, or one on its dribbler. A
+/// faster ball there is the field's: in grSim an attacker dribbled the ball along the edge of
+/// our area for two seconds, too fast for the keeper and inside the margin for the field
+/// robots, and shot from it unchallenged.
+pub fn keeper_plays_off_its_area(ctx: &SkillContext, keeper: Option<&Robot>, ball: &Ball) -> bool {
+    ctx.field.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN)
+        && (ball.vel.norm() < KEEPER_SLOW_BALL
+            || keeper.is_some_and(|k| ball_at_kicker(ctx, k, ball)))
 }
 
 /// A keeper's clearance that lands this much (m) farther from the nearest opponent than the
@@ -560,15 +601,27 @@ fn keeper_clearance(ctx: &SkillContext, ball: Vec2, speed: f32, opponents: &[Vec
 }
 
 /// The keeper's spot while no shot is under way (in play, in STOP and before their set
-/// pieces): on the line from the goal centre towards the ball, 0.1–0.2 m out, further along
-/// the line the wider the ball's angle (so a ball by the corner puts the keeper by the near
-/// post), within the goal's width.
+/// pieces): 0.1–0.2 m out along the line from the goal centre towards the ball (further the
+/// wider the ball's angle), on the bisector of the goal's angle seen from the ball
+/// ([`bisector_y`]), within the goal's width; from a tight angle by the near post, shutting
+/// the whole mouth ([`post_to_post_block`]).
 ///
 /// Tried instead: the spot that leaves the worst shot the most room to be blocked in time (a
 /// maximin over shot lines with the keeper's reach after its reaction time). Against the
 /// pressing team it let in more: 52–86 goals in 100 matches for depths 0.1–0.8 m in play,
 /// against 50 here; used only before their free kicks, 209 against 174 in 300 matches.
 pub fn keeper_spot(ctx: &SkillContext, ball: Vec2) -> Vec2 {
+    let f = ctx.field;
+    let mut target = centre_line_spot(ctx, ball);
+    if let Some(y) = bisector_y(f, ball, target.x) {
+        target.y = y.clamp(-f.goal_width / 2.0, f.goal_width / 2.0);
+    }
+    post_to_post_block(ctx, ball, target).unwrap_or(target)
+}
+
+/// The sparring keepers' spot: on the line from the goal centre towards the ball, 0.1–0.2 m
+/// out, further along the line the wider the ball's angle, within the goal's width.
+pub fn centre_line_spot(ctx: &SkillContext, ball: Vec2) -> Vec2 {
     let f = ctx.field;
     let goal = f.our_goal();
     let hw = f.goal_width / 2.0;
@@ -583,6 +636,65 @@ pub fn keeper_spot(ctx: &SkillContext, ball: Vec2) -> Vec2 {
         .min(-f.half_length + f.defense_depth - 0.15);
     target.y = target.y.clamp(-hw, hw);
     target
+}
+
+/// Where the bisector of the goal mouth's angle seen from `ball` (the line that leaves the
+/// same gap to either post) crosses `x`; `None` for a ball on or behind our goal line. The line
+/// to the goal's centre lies nearer the far post the wider the ball stands: in grSim a keeper
+/// on it stood 0.66 m from the near post's line and 0.40 m from the far one's, and a shot
+/// from (4.27, −2.11) beat it at the near post.
+fn bisector_y(f: &Field, ball: Vec2, x: f32) -> Option<f32> {
+    let hw = f.goal_width / 2.0;
+    let a = angle_of(Vec2::new(-f.half_length, -hw) - ball);
+    let b = angle_of(Vec2::new(-f.half_length, hw) - ball);
+    let bisector = a + wrap(b - a) / 2.0;
+    let dir = Vec2::new(bisector.cos(), bisector.sin());
+    (dir.x < -1e-3 && ball.x > x).then(|| ball.y + (x - ball.x) * dir.y / dir.x)
+}
+
+/// The keeper's centre stands at least this far (m) in front of the goal line.
+const KEEPER_DEEPEST: f32 = 0.05;
+
+/// Where the keeper's body shuts the whole goal mouth seen from `ball`, when that needs no
+/// stepping out: on the bisector of the angle between the posts, at the distance whose shadow
+/// spans both posts, brought no deeper than [`KEEPER_DEEPEST`] in front of the line and no
+/// nearer a post than its own radius. From a tight angle (a free kick by our corner) that is
+/// by the near post; `None` when the angle is too open for the body to shut it from the line.
+/// In grSim the free kick from (−5.81, −2.15) went in between the near post and our keeper
+/// standing 0.23 m inside it on the bisector rule of [`keeper_spot`]. Only where that spot
+/// is no farther from the line than `usual` (the bisector rule's spot): a keeper that went
+/// out to shut the whole angle of a central ball would stand at the shooter's feet.
+fn post_to_post_block(ctx: &SkillContext, ball: Vec2, usual: Vec2) -> Option<Vec2> {
+    let f = ctx.field;
+    let hw = f.goal_width / 2.0;
+    let r = ctx.config.robot.radius;
+    if ball.x <= -f.half_length {
+        return None;
+    }
+    let a = angle_of(Vec2::new(-f.half_length, -hw) - ball);
+    let b = angle_of(Vec2::new(-f.half_length, hw) - ball);
+    let half = wrap(b - a).abs() / 2.0;
+    let bisector = a + wrap(b - a) / 2.0;
+    let dir = Vec2::new(bisector.cos(), bisector.sin());
+    // Shadow of a disc of the body's radius less a centimetre, for the ball's own width and
+    // the tracker's noise.
+    let dist = (r - 0.01) / half.sin().max(1e-3);
+    let mut spot = ball + dir * dist;
+    let deepest = -f.half_length + KEEPER_DEEPEST;
+    if spot.x < deepest {
+        if dir.x >= -1e-4 {
+            return None;
+        }
+        spot = ball + dir * ((deepest - ball.x) / dir.x);
+    }
+    spot.y = spot.y.clamp(-(hw - r - 0.01), hw - r - 0.01);
+    let line = |to: Vec2| {
+        let d = (to - ball).normalize();
+        let rel = spot - ball;
+        (rel.x * d.y - rel.y * d.x).abs()
+    };
+    let shuts = line(Vec2::new(-f.half_length, -hw)) < r && line(Vec2::new(-f.half_length, hw)) < r;
+    (shuts && spot.x <= usual.x).then_some(spot)
 }
 
 /// Whether the keeper's centre can stand where `kick_ball` lines up to kick the ball at `ball`
@@ -781,6 +893,51 @@ mod tests {
     /// A keeper that runs into a still ball by its area's edge catches it on the dribbler,
     /// moving with it at the keeper's speed: it must go on and clear it, not let go of it as a
     /// fast ball going by (seed 102 at 197 s against `press`: it rolled out to an attacker).
+    #[test]
+    fn the_keeper_splits_the_angle_and_shuts_the_near_post_from_a_tight_one() {
+        let config = Config::default();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        let r = config.robot.radius;
+        let hw = field.goal_width / 2.0;
+        // The grSim free kick that went in between the near post and our keeper.
+        for ball in [
+            Vec2::new(-5.81, -2.15),
+            Vec2::new(-5.8, -4.3),
+            Vec2::new(-5.9, 1.5),
+        ] {
+            let spot = keeper_spot(&ctx, ball);
+            for post in [-hw, hw] {
+                let d = (Vec2::new(-field.half_length, post) - ball).normalize();
+                let rel = spot - ball;
+                let off_line = (rel.x * d.y - rel.y * d.x).abs();
+                assert!(
+                    off_line < r,
+                    "ball {ball:?}: keeper {spot:?} leaves the post at {post} open by {off_line}"
+                );
+            }
+            assert!(spot.y.abs() < hw - r, "{spot:?} in the post");
+        }
+        // A wide ball (the grSim shot that beat the keeper at the near post): the keeper
+        // leaves the same gap to either post's line.
+        let ball = Vec2::new(-4.27, 2.11);
+        let spot = keeper_spot(&ctx, ball);
+        let gap = |post: f32| {
+            let d = (Vec2::new(-field.half_length, post) - ball).normalize();
+            let rel = spot - ball;
+            (rel.x * d.y - rel.y * d.x).abs()
+        };
+        assert!(
+            (gap(hw) - gap(-hw)).abs() < 0.02,
+            "{spot:?}: {} / {}",
+            gap(hw),
+            gap(-hw)
+        );
+        // A central ball 3 m out: the usual spot, not out at the shooter.
+        let spot = keeper_spot(&ctx, Vec2::new(-3.0, 0.2));
+        assert!(spot.x < -field.half_length + 0.25, "{spot:?}");
+    }
+
     #[test]
     fn keeper_keeps_clearing_a_ball_it_carries_on_its_dribbler() {
         let config = Config::builtin().unwrap();

@@ -291,3 +291,45 @@ fn a_stoppage_ends_the_last_kickers_ban() {
         "the next set piece's kicker must be banned in turn"
     );
 }
+
+#[test]
+fn the_trace_names_all_robots_or_a_list_and_nothing_else() {
+    assert_eq!(TraceRobots::parse("all"), Some(TraceRobots::All));
+    let some = TraceRobots::parse("0, 3").unwrap();
+    assert!(some.wants(3) && some.wants(0) && !some.wants(1));
+    assert_eq!(TraceRobots::parse("keeper"), None);
+    assert_eq!(TraceRobots::parse("1,x"), None);
+}
+
+/// grSim against `press`: their attacker dribbled the ball along the edge of our defense area,
+/// 0.08 m off it at about 1 m/s, for two seconds and shot from it; too fast for our keeper to
+/// play and inside the keeper's margin, so no field robot of ours went for it.
+#[test]
+fn a_ball_dribbled_along_our_area_is_the_fields_and_a_slow_one_the_keepers() {
+    let config = Config::default();
+    let mut w = World::empty(Field::default());
+    w.ours.push(Robot::at_rest(0, Vec2::new(-5.83, -0.1), 0.0));
+    w.ours.push(Robot::at_rest(1, Vec2::new(-4.7, -2.1), 0.0));
+    w.ours.push(Robot::at_rest(2, Vec2::new(-2.0, -0.9), 0.0));
+    w.theirs
+        .push(Robot::at_rest(2, Vec2::new(-3.94, -1.42), 2.0));
+    let mut team = Team::new(&config);
+    let skill = Team::skill_context(&config, &w.field, Situation::Running);
+    let field: Vec<&Robot> = w.ours[1..].iter().collect();
+    let running = ctx(Situation::Running);
+    let mut moving = Ball::at_rest(Vec2::new(-4.12, -0.99));
+    moving.vel = Vec2::new(0.31, 1.21);
+    w.ball = Some(moving);
+    assert!(
+        team.pick_leader(&w, &field, &running, &skill, &moving)
+            .is_some(),
+        "nobody of ours goes for a ball dribbled past our area"
+    );
+    let still = Ball::at_rest(moving.pos);
+    w.ball = Some(still);
+    assert!(
+        team.pick_leader(&w, &field, &running, &skill, &still)
+            .is_none(),
+        "a still ball by our area is the keeper's"
+    );
+}
