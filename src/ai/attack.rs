@@ -203,15 +203,32 @@ pub fn clearance(world: &World, leader: &Robot, ball: &Ball, config: &Config) ->
         world.field.half_length - 1.5,
         side * world.field.half_width * 0.5,
     );
-    let mut angle = (aim - from).y.atan2((aim - from).x);
+    let angle = (aim - from).y.atan2((aim - from).x);
     let pressed = nearest.is_some_and(|n| (n.pos - from).norm() < PRESSED_WITHIN);
-    let approach = from - leader.pos;
-    if pressed && approach.norm() > 1e-3 {
-        // Within 70° of straight up the field, as close as possible to the approach.
-        angle = approach.y.atan2(approach.x).clamp(-1.2, 1.2);
+    if pressed {
+        return first_time_clearance(world, leader, ball, config);
     }
     let speed = config.kick.chip_max_speed.min(4.0);
     let dir = stay_in_field(world, config, from, angle, speed);
+    Decision::Clear { dir, speed }
+}
+
+/// A chip from the side the leader already comes from: within 70° of straight up the field,
+/// as close as possible to its approach, so it kicks without walking round the ball.
+pub fn first_time_clearance(
+    world: &World,
+    leader: &Robot,
+    ball: &Ball,
+    config: &Config,
+) -> Decision {
+    let approach = ball.pos - leader.pos;
+    let angle = if approach.norm() > 1e-3 {
+        approach.y.atan2(approach.x).clamp(-1.2, 1.2)
+    } else {
+        0.0
+    };
+    let speed = config.kick.chip_max_speed.min(4.0);
+    let dir = stay_in_field(world, config, ball.pos, angle, speed);
     Decision::Clear { dir, speed }
 }
 

@@ -77,6 +77,9 @@ const PIVOT_KICK_ERROR: f32 = 0.035;
 /// further out), and holds a ball on the dribbler 1.7 cm out.
 const KICK_GAP: f32 = 0.018;
 
+/// How far (m) behind the ball's touch point a kicker lines up before it creeps in.
+pub const RUN_UP: f32 = 0.12;
+
 /// Whether the ball sits at `robot`'s kicker (on the dribbler), moving with the robot.
 pub fn ball_at_kicker(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
     let heading = Vec2::new(robot.orientation.cos(), robot.orientation.sin());
@@ -149,7 +152,7 @@ pub fn kick_ball(
         };
     }
     // Get behind the ball first, keeping clear of it while on the wrong side.
-    let behind = ball.pos - dir * (touch + 0.12);
+    let behind = ball.pos - dir * (touch + RUN_UP);
     let mut obs: Vec<Obstacle> = obstacles.to_vec();
     let wrong_side = along > -touch - 0.05 || lateral > 0.08;
     if wrong_side {
@@ -702,7 +705,7 @@ fn post_to_post_block(ctx: &SkillContext, ball: Vec2, usual: Vec2) -> Option<Vec
 /// and walls.
 fn keeper_can_get_behind(ctx: &SkillContext, ball: Vec2, dir: Vec2) -> bool {
     let f = ctx.field;
-    let behind = ball - dir * (ctx.touch_distance() + 0.12);
+    let behind = ball - dir * (ctx.touch_distance() + RUN_UP);
     let run_off = f.boundary_width * 0.5 - 0.02;
     let inside = behind.x >= -f.half_length - run_off && behind.y.abs() <= f.half_width + run_off;
     // The posts and side walls: a robot centre needs its radius and a little more from them.
