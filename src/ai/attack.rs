@@ -215,12 +215,7 @@ pub fn clearance(world: &World, leader: &Robot, ball: &Ball, config: &Config) ->
 
 /// A chip from the side the leader already comes from: within 70° of straight up the field,
 /// as close as possible to its approach, so it kicks without walking round the ball.
-pub fn first_time_clearance(
-    world: &World,
-    leader: &Robot,
-    ball: &Ball,
-    config: &Config,
-) -> Decision {
+fn first_time_clearance(world: &World, leader: &Robot, ball: &Ball, config: &Config) -> Decision {
     let approach = ball.pos - leader.pos;
     let angle = if approach.norm() > 1e-3 {
         approach.y.atan2(approach.x).clamp(-1.2, 1.2)

@@ -509,7 +509,8 @@ pub fn goalie(
     {
         return receive(ctx, robot, ball, &[], limits);
     }
-    // Otherwise: on the line from the goal centre towards the ball.
+    // Otherwise: at the keeper's spot (ours on the bisector of the goal's angle, the sparring
+    // keepers on the line from the goal centre towards the ball).
     let target = if reach.splits_angle {
         keeper_spot(ctx, ball.pos)
     } else {
@@ -664,7 +665,7 @@ const KEEPER_DEEPEST: f32 = 0.05;
 /// nearer a post than its own radius. From a tight angle (a free kick by our corner) that is
 /// by the near post; `None` when the angle is too open for the body to shut it from the line.
 /// In grSim the free kick from (−5.81, −2.15) went in between the near post and our keeper
-/// standing 0.23 m inside it on the bisector rule of [`keeper_spot`]. Only where that spot
+/// standing 0.23 m inside it on the centre-line rule ([`centre_line_spot`]). Only where that spot
 /// is no farther from the line than `usual` (the bisector rule's spot): a keeper that went
 /// out to shut the whole angle of a central ball would stand at the shooter's feet.
 fn post_to_post_block(ctx: &SkillContext, ball: Vec2, usual: Vec2) -> Option<Vec2> {
@@ -893,9 +894,6 @@ mod tests {
         goalie(&ctx, keeper, Some(ball), &[], &[], &ctx.limits, OUR_KEEPER)
     }
 
-    /// A keeper that runs into a still ball by its area's edge catches it on the dribbler,
-    /// moving with it at the keeper's speed: it must go on and clear it, not let go of it as a
-    /// fast ball going by (seed 102 at 197 s against `press`: it rolled out to an attacker).
     #[test]
     fn the_keeper_splits_the_angle_and_shuts_the_near_post_from_a_tight_one() {
         let config = Config::default();
@@ -941,6 +939,9 @@ mod tests {
         assert!(spot.x < -field.half_length + 0.25, "{spot:?}");
     }
 
+    /// A keeper that runs into a still ball by its area's edge catches it on the dribbler,
+    /// moving with it at the keeper's speed: it must go on and clear it, not let go of it as a
+    /// fast ball going by (seed 102 at 197 s against `press`: it rolled out to an attacker).
     #[test]
     fn keeper_keeps_clearing_a_ball_it_carries_on_its_dribbler() {
         let config = Config::builtin().unwrap();
