@@ -455,7 +455,7 @@ pub fn goalie(
             let along = |p: Vec2| (p - ball.pos).dot(&path) / path.norm_squared().max(1e-6);
             let block = reach
                 .splits_angle
-                .then(|| post_to_post_block(ctx, ball.pos, keeper_spot(ctx, ball.pos)))
+                .then(|| tight_angle_block(ctx, ball.pos))
                 .flatten();
             let mut target = match block {
                 // From a tight angle the keeper already stands by the near post: it steps onto
@@ -556,8 +556,9 @@ fn keeper_may_play(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
 /// robots, and shot from it unchallenged.
 pub fn keeper_plays_off_its_area(ctx: &SkillContext, keeper: Option<&Robot>, ball: &Ball) -> bool {
     ctx.field.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN)
-        && (ball.vel.norm() < KEEPER_SLOW_BALL
-            || keeper.is_some_and(|k| ball_at_kicker(ctx, k, ball)))
+        && keeper.map_or(ball.vel.norm() < KEEPER_SLOW_BALL, |k| {
+            keeper_may_play(ctx, k, ball)
+        })
 }
 
 /// A keeper's clearance that lands this much (m) farther from the nearest opponent than the
@@ -615,12 +616,24 @@ fn keeper_clearance(ctx: &SkillContext, ball: Vec2, speed: f32, opponents: &[Vec
 /// pressing team it let in more: 52–86 goals in 100 matches for depths 0.1–0.8 m in play,
 /// against 50 here; used only before their free kicks, 209 against 174 in 300 matches.
 pub fn keeper_spot(ctx: &SkillContext, ball: Vec2) -> Vec2 {
+    let usual = bisector_spot(ctx, ball);
+    post_to_post_block(ctx, ball, usual).unwrap_or(usual)
+}
+
+/// The spot from a tight angle that shuts the whole mouth, where there is one
+/// ([`post_to_post_block`] against [`bisector_spot`]); `keeper_spot` is then this spot.
+fn tight_angle_block(ctx: &SkillContext, ball: Vec2) -> Option<Vec2> {
+    post_to_post_block(ctx, ball, bisector_spot(ctx, ball))
+}
+
+/// The centre-line spot's depth, moved sideways onto the bisector of the goal's angle.
+fn bisector_spot(ctx: &SkillContext, ball: Vec2) -> Vec2 {
     let f = ctx.field;
     let mut target = centre_line_spot(ctx, ball);
     if let Some(y) = bisector_y(f, ball, target.x) {
         target.y = y.clamp(-f.goal_width / 2.0, f.goal_width / 2.0);
     }
-    post_to_post_block(ctx, ball, target).unwrap_or(target)
+    target
 }
 
 /// The sparring keepers' spot: on the line from the goal centre towards the ball, 0.1–0.2 m
@@ -648,12 +661,21 @@ pub fn centre_line_spot(ctx: &SkillContext, ball: Vec2) -> Vec2 {
 /// on it stood 0.66 m from the near post's line and 0.40 m from the far one's, and a shot
 /// from (4.27, −2.11) beat it at the near post.
 fn bisector_y(f: &Field, ball: Vec2, x: f32) -> Option<f32> {
+    let (dir, _) = goal_angle_from(f, ball);
+    (dir.x < -1e-3 && ball.x > x).then(|| ball.y + (x - ball.x) * dir.y / dir.x)
+}
+
+/// Our goal mouth seen from `ball`: the unit direction of the bisector of the angle between the
+/// posts, and half that angle (rad).
+fn goal_angle_from(f: &Field, ball: Vec2) -> (Vec2, f32) {
     let hw = f.goal_width / 2.0;
     let a = angle_of(Vec2::new(-f.half_length, -hw) - ball);
     let b = angle_of(Vec2::new(-f.half_length, hw) - ball);
     let bisector = a + wrap(b - a) / 2.0;
-    let dir = Vec2::new(bisector.cos(), bisector.sin());
-    (dir.x < -1e-3 && ball.x > x).then(|| ball.y + (x - ball.x) * dir.y / dir.x)
+    (
+        Vec2::new(bisector.cos(), bisector.sin()),
+        wrap(b - a).abs() / 2.0,
+    )
 }
 
 /// The keeper's centre stands at least this far (m) in front of the goal line.
@@ -675,11 +697,7 @@ fn post_to_post_block(ctx: &SkillContext, ball: Vec2, usual: Vec2) -> Option<Vec
     if ball.x <= -f.half_length {
         return None;
     }
-    let a = angle_of(Vec2::new(-f.half_length, -hw) - ball);
-    let b = angle_of(Vec2::new(-f.half_length, hw) - ball);
-    let half = wrap(b - a).abs() / 2.0;
-    let bisector = a + wrap(b - a) / 2.0;
-    let dir = Vec2::new(bisector.cos(), bisector.sin());
+    let (dir, half) = goal_angle_from(f, ball);
     // Shadow of a disc of the body's radius less a centimetre, for the ball's own width and
     // the tracker's noise.
     let dist = (r - 0.01) / half.sin().max(1e-3);
