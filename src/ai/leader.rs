@@ -3,7 +3,7 @@
 
 use super::attack::{self, Decision};
 use super::motion::Obstacle;
-use super::{Context, PassPlan, Situation, Team, skills};
+use super::{Context, PassPlan, Situation, Team, rules, skills};
 use crate::command::{Kick, RobotCommand};
 use crate::config::KickMode;
 use crate::geometry::Vec2;
@@ -40,9 +40,10 @@ impl Team {
         let f = &world.field;
         let placing = matches!(ctx.situation, Situation::Placement { .. });
         let keeper = world.our_robot(ctx.goalie);
+        let opponents: Vec<Vec2> = world.theirs.iter().map(|r| r.pos).collect();
         if !placing
             && (f.in_our_defense_area(ball.pos, 0.0)
-                || skills::keeper_plays_off_its_area(skill, keeper, ball)
+                || skills::keeper_plays_off_its_area(skill, keeper, ball, &opponents)
                 || f.in_their_defense_area(ball.pos, 0.05))
         {
             return None;
@@ -79,7 +80,8 @@ impl Team {
         ball: &Ball,
         is_goalie: bool,
     ) -> RobotCommand {
-        let obs = self.obstacles(world, leader.id, ctx, is_goalie);
+        let mut obs = self.obstacles(world, leader.id, ctx, is_goalie);
+        rules::slim_our_area_near_ball(&mut obs, &world.field, ball.pos);
         let obs_no_ball: Vec<Obstacle> = obs
             .iter()
             .filter(|o| !matches!(o, Obstacle::Circle { center, .. } if (*center - ball.pos).norm() < 1e-3))

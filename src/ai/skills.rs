@@ -108,6 +108,11 @@ pub fn kick_ball(
     } else {
         Vec2::new(1.0, 0.0)
     };
+    let (dir, run_up) = if ball_at_kicker(ctx, robot, ball) {
+        (dir, RUN_UP)
+    } else {
+        line_up(ctx, ball.pos, dir, obstacles, limits)
+    };
     let face = angle_of(dir);
     let rel = robot.pos - ball.pos;
     let along = rel.dot(&dir); // negative: behind the ball
@@ -152,13 +157,20 @@ pub fn kick_ball(
         };
     }
     // Get behind the ball first, keeping clear of it while on the wrong side.
-    let behind = ball.pos - dir * (touch + RUN_UP);
+    let behind = ball.pos - dir * (touch + run_up);
     let mut obs: Vec<Obstacle> = obstacles.to_vec();
     let wrong_side = along > -touch - 0.05 || lateral > 0.08;
     if wrong_side {
+        // A short run-up's spot lies closer to the ball: a smaller circle, so that the
+        // planner does not push that spot away.
+        let radius = if run_up < RUN_UP {
+            (touch + run_up - limits.clearance - 0.005).clamp(0.0, 0.1)
+        } else {
+            0.1
+        };
         obs.push(Obstacle::Circle {
             center: ball.pos,
-            radius: 0.1,
+            radius,
         });
     }
     let goal = if (robot.pos - behind).norm() < 0.04 && heading_err < 0.12 {
@@ -187,6 +199,48 @@ pub fn kick_ball(
         kick: None,
         dribbler: 0.0,
     }
+}
+
+/// The line the kicker takes to the ball: the kick's direction and how far behind the ball's
+/// touch point (m) it lines up. Usually `dir` and [`RUN_UP`]; by our defense area, where the
+/// area's obstacle would push that spot away, a shorter run-up (down to half), and where even
+/// that spot lies in the obstacle (a ball less than ~0.3 m off the area, kicked away from it)
+/// the nearest direction, up to 90° off, whose spot does not: a spot the planner moves is never
+/// reached, and in grSim ours circled such balls until their attacker took one and scored.
+fn line_up(
+    ctx: &SkillContext,
+    ball: Vec2,
+    dir: Vec2,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+) -> (Vec2, f32) {
+    // The spot stays clear of the zone that keeps a robot on the ball's wrong side from
+    // brushing it (0.137 m from the ball's centre).
+    const SHORTEST: f32 = 0.06;
+    let touch = ctx.touch_distance();
+    // Our defense area's obstacle (the rectangle in our half; the keeper has none).
+    let reachable = |dir: Vec2, r: f32| {
+        let spot = ball - dir * (touch + r);
+        !obstacles.iter().any(|o| {
+            matches!(o, Obstacle::Rect { max, .. } if max.x < 0.0)
+                && o.contains(spot, limits.clearance)
+        })
+    };
+    let longest = |dir: Vec2| {
+        let mut r = RUN_UP;
+        while r > SHORTEST && !reachable(dir, r) {
+            r -= 0.01;
+        }
+        reachable(dir, r).then_some(r)
+    };
+    if let Some(r) = longest(dir) {
+        return (dir, r);
+    }
+    (1..=9)
+        .flat_map(|k| [k as f32, -(k as f32)])
+        .map(|k| nalgebra::Rotation2::new((k * 10.0f32).to_radians()) * dir)
+        .find_map(|d| longest(d).map(|r| (d, r)))
+        .unwrap_or((dir, RUN_UP))
 }
 
 /// Turns towards `face` with the ball on the dribbler, the robot's centre circling the ball so
@@ -398,18 +452,22 @@ pub struct KeeperReach {
     pub margin: f32,
     pub meets_rebounds: bool,
     pub splits_angle: bool,
+    /// Leaves a ball outside its area that an opponent is nearer to ([`keeper_leaves_contested`]).
+    pub leaves_contested: bool,
 }
 
 pub const OUR_KEEPER: KeeperReach = KeeperReach {
     margin: KEEPER_BALL_MARGIN,
     meets_rebounds: true,
     splits_angle: true,
+    leaves_contested: true,
 };
 
 pub const LINE_KEEPER: KeeperReach = KeeperReach {
     margin: 0.05,
     meets_rebounds: false,
     splits_angle: false,
+    leaves_contested: false,
 };
 /// A ball in our defense area slower than this (m/s) is the keeper's to play.
 pub const KEEPER_SLOW_BALL: f32 = 0.6;
@@ -484,7 +542,9 @@ pub fn goalie(
     // A slow ball in our defense area, or so close to it that no field robot plays it (see
     // `KEEPER_BALL_MARGIN`): chip it clear (`keeper_clearance`: towards the side of the field,
     // away from an attacker waiting where it would come down).
-    if f.in_our_defense_area(ball.pos, reach.margin) && keeper_may_play(ctx, robot, ball) {
+    let leaves = reach.leaves_contested && keeper_leaves_contested(ctx, robot, ball, opponents);
+    if f.in_our_defense_area(ball.pos, reach.margin) && keeper_may_play(ctx, robot, ball) && !leaves
+    {
         let kick = Kick {
             mode: KickMode::Chip,
             speed: ctx.config.kick.chip_max_speed.min(4.0),
@@ -503,6 +563,7 @@ pub fn goalie(
     // to the attackers at the area's edge): meet it where the keeper first can, if that is in
     // the area; slowed or on the dribbler, the branch above then clears it.
     if reach.meets_rebounds
+        && !leaves
         && f.in_our_defense_area(ball.pos, reach.margin)
         && let Some((point, _)) = interception(ctx, robot, ball)
         && f.in_our_defense_area(point, reach.margin)
@@ -554,11 +615,34 @@ fn keeper_may_play(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
 /// faster ball there is the field's: in grSim an attacker dribbled the ball along the edge of
 /// our area for two seconds, too fast for the keeper and inside the margin for the field
 /// robots, and shot from it unchallenged.
-pub fn keeper_plays_off_its_area(ctx: &SkillContext, keeper: Option<&Robot>, ball: &Ball) -> bool {
+/// A contested one the keeper leaves to them too ([`keeper_leaves_contested`]).
+pub fn keeper_plays_off_its_area(
+    ctx: &SkillContext,
+    keeper: Option<&Robot>,
+    ball: &Ball,
+    opponents: &[Vec2],
+) -> bool {
     ctx.field.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN)
         && keeper.map_or(ball.vel.norm() < KEEPER_SLOW_BALL, |k| {
-            keeper_may_play(ctx, k, ball)
+            keeper_may_play(ctx, k, ball) && !keeper_leaves_contested(ctx, k, ball, opponents)
         })
+}
+
+/// Whether the keeper leaves a ball outside its area to the field robots and guards the goal:
+/// an opponent is nearer the ball than the keeper is (a ball on the keeper's dribbler it
+/// keeps). In grSim our keeper went for a still ball 0.14 m off the side of its area by the
+/// goal line with an attacker 0.2 m from it; the attacker shot along the goal line into the
+/// goal the keeper had left.
+fn keeper_leaves_contested(
+    ctx: &SkillContext,
+    keeper: &Robot,
+    ball: &Ball,
+    opponents: &[Vec2],
+) -> bool {
+    let mine = (keeper.pos - ball.pos).norm();
+    !ctx.field.in_our_defense_area(ball.pos, 0.0)
+        && !ball_at_kicker(ctx, keeper, ball)
+        && opponents.iter().any(|o| (o - ball.pos).norm() < mine)
 }
 
 /// A keeper's clearance that lands this much (m) farther from the nearest opponent than the

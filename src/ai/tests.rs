@@ -325,8 +325,17 @@ fn a_ball_dribbled_along_our_area_is_the_fields_and_a_slow_one_the_keepers() {
             .is_some(),
         "nobody of ours goes for a ball dribbled past our area"
     );
+    // Still, with their attacker nearer to it than our keeper: the field's too (the keeper
+    // guards the goal: `skills::keeper_leaves_contested`).
     let still = Ball::at_rest(moving.pos);
     w.ball = Some(still);
+    assert!(
+        team.pick_leader(&w, &field, &running, &skill, &still)
+            .is_some(),
+        "nobody of ours goes for a contested still ball by our area"
+    );
+    // Still and nobody of theirs nearer: the keeper's.
+    w.theirs[0].pos = Vec2::new(-1.0, -3.0);
     assert!(
         team.pick_leader(&w, &field, &running, &skill, &still)
             .is_none(),
