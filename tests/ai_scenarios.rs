@@ -473,6 +473,18 @@ fn a_free_kick_by_the_touch_line_is_taken_with_an_opponent_behind_the_leader() {
     );
 }
 
+/// Which of ours kicked first, if any did.
+fn first_kicker(s: &Scenario) -> Option<u32> {
+    s.events.iter().find_map(|(_, e)| match e {
+        WorldEvent::Kick {
+            team: TeamColor::Blue,
+            id,
+            ..
+        } => Some(*id),
+        _ => None,
+    })
+}
+
 /// grSim against press (seventh session): twice our robots circled a still ball 0.3–0.4 m off
 /// our defense area for about a second, lining up a kick whose run-up spot lay in the area's
 /// clearance, until their attacker took it and scored. The field robot plays such a ball
@@ -503,25 +515,8 @@ fn a_still_ball_just_off_our_defense_area_is_played_at_once() {
             ball,
             Vec2::zeros(),
         );
-        let kicked = s.run_until(&ctx(Situation::Running), 2.5, |s| {
-            s.events.iter().any(|(_, e)| {
-                matches!(
-                    e,
-                    WorldEvent::Kick {
-                        team: TeamColor::Blue,
-                        ..
-                    }
-                )
-            })
-        });
-        let kicker = s.events.iter().find_map(|(_, e)| match e {
-            WorldEvent::Kick {
-                team: TeamColor::Blue,
-                id,
-                ..
-            } => Some(*id),
-            _ => None,
-        });
+        let kicked = s.run_until(&ctx(Situation::Running), 2.5, |s| first_kicker(s).is_some());
+        let kicker = first_kicker(&s);
         // Played away: not into our goal, and off the spot within the next second.
         let own_goal = s.run_until(&ctx(Situation::Running), 1.0, in_our_goal);
         let moved = (s.world.ball.pos - ball).norm();
@@ -559,24 +554,9 @@ fn the_keeper_leaves_a_contested_ball_off_its_area_to_the_field() {
     let mut keeper_farthest = 0.0f32;
     let kicked = s.run_until(&ctx(Situation::Running), 3.0, |s| {
         keeper_farthest = keeper_farthest.max(s.robot(TeamColor::Blue, 9).pos.y);
-        s.events.iter().any(|(_, e)| {
-            matches!(
-                e,
-                WorldEvent::Kick {
-                    team: TeamColor::Blue,
-                    ..
-                }
-            )
-        })
+        first_kicker(s).is_some()
     });
-    let kicker = s.events.iter().find_map(|(_, e)| match e {
-        WorldEvent::Kick {
-            team: TeamColor::Blue,
-            id,
-            ..
-        } => Some(*id),
-        _ => None,
-    });
+    let kicker = first_kicker(&s);
     assert!(
         kicked.is_some() && kicker == Some(1),
         "kicked after {kicked:?} by {kicker:?}; ball {:?}, robot 1 {:?}",
