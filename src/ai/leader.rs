@@ -3,7 +3,7 @@
 
 use super::attack::{self, Decision};
 use super::motion::Obstacle;
-use super::{Context, PassPlan, Situation, Team, rules, skills};
+use super::{Context, PassPlan, Situation, Team, skills};
 use crate::command::{Kick, RobotCommand};
 use crate::config::KickMode;
 use crate::geometry::Vec2;
@@ -80,8 +80,7 @@ impl Team {
         ball: &Ball,
         is_goalie: bool,
     ) -> RobotCommand {
-        let mut obs = self.obstacles(world, leader.id, ctx, is_goalie);
-        rules::slim_our_area_near_ball(&mut obs, &world.field, ball.pos);
+        let obs = self.obstacles(world, leader.id, ctx, is_goalie);
         let obs_no_ball: Vec<Obstacle> = obs
             .iter()
             .filter(|o| !matches!(o, Obstacle::Circle { center, .. } if (*center - ball.pos).norm() < 1e-3))

@@ -5,8 +5,8 @@
 
 use super::{
     Context, DEFENSE_CLEARANCE, GUARD_BALL_DISTANCE, GUARD_OWN_AREA_MARGIN,
-    GUARD_THEIR_AREA_MARGIN, LEADER_AREA_CLEARANCE, LEADER_NEAR_AREA, NO_TOUCH_BALL_CLEARANCE,
-    SET_PIECE_BALL_CLEARANCE, STOP_DISTANCE, STOP_SPEED, Situation, Team, guard, motion, skills,
+    GUARD_THEIR_AREA_MARGIN, NO_TOUCH_BALL_CLEARANCE, SET_PIECE_BALL_CLEARANCE, STOP_DISTANCE,
+    STOP_SPEED, Situation, Team, guard, motion, skills,
 };
 use crate::command::RobotCommand;
 use crate::geometry::{Field, Vec2};
@@ -382,23 +382,5 @@ fn area_obstacle(f: &Field, ours: bool, clearance: f32) -> Obstacle {
     Obstacle::Rect {
         min: Vec2::new(near.min(far), -f.defense_width / 2.0 - clearance),
         max: Vec2::new(near.max(far), f.defense_width / 2.0 + clearance),
-    }
-}
-
-/// The ball's robot with the ball near our defense area: the area's obstacle shrunk to
-/// [`LEADER_AREA_CLEARANCE`]. With the usual clearance (and the planner's on top of it, 0.33 m
-/// in all) a robot cannot line up behind a ball that lies less than ~0.55 m off the area: in
-/// grSim ours circled such a still ball 0.3–0.4 m off our area for a second until their
-/// attacker took it and scored. The rule guard still keeps the robot out of the area. By
-/// their area the usual clearance stays (slimmed there too, with the short run-up, 400
-/// matches against `press` gave 198 / 170 / 32, 299 : 72 against 183 / 191 / 26, 285 : 66 for
-/// ours alone: within the noise of those figures).
-pub(super) fn slim_our_area_near_ball(obstacles: &mut [Obstacle], f: &Field, ball: Vec2) {
-    if !f.in_our_defense_area(ball, LEADER_NEAR_AREA) {
-        return;
-    }
-    let usual = area_obstacle(f, true, DEFENSE_CLEARANCE);
-    for o in obstacles.iter_mut().filter(|o| **o == usual) {
-        *o = area_obstacle(f, true, LEADER_AREA_CLEARANCE);
     }
 }

@@ -108,11 +108,6 @@ pub fn kick_ball(
     } else {
         Vec2::new(1.0, 0.0)
     };
-    let (dir, run_up) = if ball_at_kicker(ctx, robot, ball) {
-        (dir, RUN_UP)
-    } else {
-        line_up(ctx, ball.pos, dir, obstacles, limits)
-    };
     let face = angle_of(dir);
     let rel = robot.pos - ball.pos;
     let along = rel.dot(&dir); // negative: behind the ball
@@ -157,20 +152,13 @@ pub fn kick_ball(
         };
     }
     // Get behind the ball first, keeping clear of it while on the wrong side.
-    let behind = ball.pos - dir * (touch + run_up);
+    let behind = ball.pos - dir * (touch + RUN_UP);
     let mut obs: Vec<Obstacle> = obstacles.to_vec();
     let wrong_side = along > -touch - 0.05 || lateral > 0.08;
     if wrong_side {
-        // A short run-up's spot lies closer to the ball: a smaller circle, so that the
-        // planner does not push that spot away.
-        let radius = if run_up < RUN_UP {
-            (touch + run_up - limits.clearance - 0.005).clamp(0.0, 0.1)
-        } else {
-            0.1
-        };
         obs.push(Obstacle::Circle {
             center: ball.pos,
-            radius,
+            radius: 0.1,
         });
     }
     let goal = if (robot.pos - behind).norm() < 0.04 && heading_err < 0.12 {
@@ -199,48 +187,6 @@ pub fn kick_ball(
         kick: None,
         dribbler: 0.0,
     }
-}
-
-/// The line the kicker takes to the ball: the kick's direction and how far behind the ball's
-/// touch point (m) it lines up. Usually `dir` and [`RUN_UP`]; by our defense area, where the
-/// area's obstacle would push that spot away, a shorter run-up (down to half), and where even
-/// that spot lies in the obstacle (a ball less than ~0.3 m off the area, kicked away from it)
-/// the nearest direction, up to 90° off, whose spot does not: a spot the planner moves is never
-/// reached, and in grSim ours circled such balls until their attacker took one and scored.
-fn line_up(
-    ctx: &SkillContext,
-    ball: Vec2,
-    dir: Vec2,
-    obstacles: &[Obstacle],
-    limits: &MoveLimits,
-) -> (Vec2, f32) {
-    // The spot stays clear of the zone that keeps a robot on the ball's wrong side from
-    // brushing it (0.137 m from the ball's centre).
-    const SHORTEST: f32 = 0.06;
-    let touch = ctx.touch_distance();
-    // Our defense area's obstacle (the rectangle in our half; the keeper has none).
-    let reachable = |dir: Vec2, r: f32| {
-        let spot = ball - dir * (touch + r);
-        !obstacles.iter().any(|o| {
-            matches!(o, Obstacle::Rect { max, .. } if max.x < 0.0)
-                && o.contains(spot, limits.clearance)
-        })
-    };
-    let longest = |dir: Vec2| {
-        let mut r = RUN_UP;
-        while r > SHORTEST && !reachable(dir, r) {
-            r -= 0.01;
-        }
-        reachable(dir, r).then_some(r)
-    };
-    if let Some(r) = longest(dir) {
-        return (dir, r);
-    }
-    (1..=9)
-        .flat_map(|k| [k as f32, -(k as f32)])
-        .map(|k| nalgebra::Rotation2::new((k * 10.0f32).to_radians()) * dir)
-        .find_map(|d| longest(d).map(|r| (d, r)))
-        .unwrap_or((dir, RUN_UP))
 }
 
 /// Turns towards `face` with the ball on the dribbler, the robot's centre circling the ball so
