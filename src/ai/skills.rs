@@ -489,8 +489,7 @@ pub fn goalie(
     // `KEEPER_BALL_MARGIN`): chip it clear (`keeper_clearance`: towards the side of the field,
     // away from an attacker waiting where it would come down).
     let leaves = reach.leaves_contested && keeper_leaves_contested(ctx, robot, ball, opponents);
-    if f.in_our_defense_area(ball.pos, reach.margin) && keeper_may_play(ctx, robot, ball) && !leaves
-    {
+    if keeper_takes_ball(ctx, robot, ball, opponents, reach) {
         let kick = Kick {
             mode: KickMode::Chip,
             speed: ctx.config.kick.chip_max_speed.min(4.0),
@@ -568,10 +567,27 @@ pub fn keeper_plays_off_its_area(
     ball: &Ball,
     opponents: &[Vec2],
 ) -> bool {
-    ctx.field.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN)
-        && keeper.map_or(ball.vel.norm() < KEEPER_SLOW_BALL, |k| {
-            keeper_may_play(ctx, k, ball) && !keeper_leaves_contested(ctx, k, ball, opponents)
-        })
+    match keeper {
+        Some(k) => keeper_takes_ball(ctx, k, ball, opponents, OUR_KEEPER),
+        None => {
+            ctx.field.in_our_defense_area(ball.pos, KEEPER_BALL_MARGIN)
+                && ball.vel.norm() < KEEPER_SLOW_BALL
+        }
+    }
+}
+
+/// Whether a keeper of this `reach` goes to play the ball in or just off its area (the
+/// goalie's rule, which the field robots' leader choice asks too, so the two always agree).
+fn keeper_takes_ball(
+    ctx: &SkillContext,
+    keeper: &Robot,
+    ball: &Ball,
+    opponents: &[Vec2],
+    reach: KeeperReach,
+) -> bool {
+    ctx.field.in_our_defense_area(ball.pos, reach.margin)
+        && keeper_may_play(ctx, keeper, ball)
+        && !(reach.leaves_contested && keeper_leaves_contested(ctx, keeper, ball, opponents))
 }
 
 /// Whether the keeper leaves a ball outside its area to the field robots and guards the goal:
