@@ -485,6 +485,54 @@ fn first_kicker(s: &Scenario) -> Option<u32> {
     })
 }
 
+/// grSim against press: twice our robots circled a still ball 0.3–0.4 m off our defense area
+/// for about a second, lining up a kick whose run-up spot lay in the area's clearance, until
+/// their attacker took it and scored. The field robot plays such a ball away within 2.5 s from
+/// 1.3 m away, ball on the far side (1.2–2.1 s), 0.15–0.4 m off the area (nearer ones are the
+/// keeper's); before, four of these seven it never played.
+#[test]
+fn a_still_ball_just_off_our_defense_area_is_played() {
+    // Edge of the area: x = −4.2, |y| = 1.8 (division A).
+    let mut missed = Vec::new();
+    for (ours, ball) in [
+        (Vec2::new(-3.0, 1.2), Vec2::new(-3.9, 0.4)),
+        (Vec2::new(-3.2, -1.2), Vec2::new(-3.85, -0.9)),
+        (Vec2::new(-3.4, 3.0), Vec2::new(-4.7, 2.15)),
+        (Vec2::new(-4.0, -3.2), Vec2::new(-5.3, -2.1)),
+        (Vec2::new(-2.8, -2.6), Vec2::new(-3.95, -2.05)),
+        (Vec2::new(-3.0, 0.9), Vec2::new(-4.0, 0.1)),
+        (Vec2::new(-3.0, -0.5), Vec2::new(-4.02, -0.6)),
+    ] {
+        let theirs = ball + Vec2::new(1.3, 0.0);
+        let mut s = Scenario::new(
+            &[
+                (9, Vec2::new(-5.8, 0.0)),
+                (1, ours),
+                (2, Vec2::new(-1.0, 2.0)),
+            ],
+            &[(5, theirs), (6, Vec2::new(1.0, 0.0))],
+            ball,
+            Vec2::zeros(),
+        );
+        let kicked = s.run_until(&ctx(Situation::Running), 2.5, |s| first_kicker(s).is_some());
+        let kicker = first_kicker(&s);
+        // Played away: not into our goal, and off the spot within the next second.
+        let own_goal = s.run_until(&ctx(Situation::Running), 1.0, in_our_goal);
+        let moved = (s.world.ball.pos - ball).norm();
+        if kicked.is_none() || kicker != Some(1) || own_goal.is_some() || moved < 0.5 {
+            missed.push(format!(
+                "ball at {ball:?}: kicked after {kicked:?} by {kicker:?}, in our goal: {}; \
+                 now {:?}, robot 1 at {:?}, keeper at {:?}",
+                own_goal.is_some(),
+                s.world.ball.pos,
+                s.robot(TeamColor::Blue, 1).pos,
+                s.robot(TeamColor::Blue, 9).pos
+            ));
+        }
+    }
+    assert!(missed.is_empty(), "not played within 2.5 s: {missed:#?}");
+}
+
 /// grSim against press (eighth session): a still ball 0.14 m off the side of our defense area
 /// by the goal line, an attacker 0.2 m from it. Our keeper left the goal for it, the attacker
 /// shot along the goal line into the goal. The keeper stays by its post; a field robot plays it.

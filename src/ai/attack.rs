@@ -231,21 +231,27 @@ fn first_time_clearance(world: &World, leader: &Robot, ball: &Ball, config: &Con
 /// kick for them.
 const CLEAR_IN_FIELD_MARGIN: f32 = 0.3;
 
+/// Whether a chip from `from` along the unit vector `dir` at `speed` comes to rest
+/// [`CLEAR_IN_FIELD_MARGIN`] inside the lines.
+pub fn chip_rests_in_field(
+    world: &World,
+    config: &Config,
+    from: Vec2,
+    dir: Vec2,
+    speed: f32,
+) -> bool {
+    let f = &world.field;
+    let rest = crate::physics::ChipBall::kicked(&config.ball_params(), from, dir, speed).stop_pos();
+    rest.x.abs() <= f.half_length - CLEAR_IN_FIELD_MARGIN
+        && rest.y.abs() <= f.half_width - CLEAR_IN_FIELD_MARGIN
+}
+
 /// The direction nearest to `angle`, turned towards straight up the field in steps of about 6°,
 /// along which a chip of `speed` from `from` comes to rest inside the field; `angle` itself when
 /// none does (a ball in their corner: it goes out whatever we do).
 fn stay_in_field(world: &World, config: &Config, from: Vec2, angle: f32, speed: f32) -> Vec2 {
-    let params = config.ball_params();
-    let f = &world.field;
-    let (hl, hw) = (
-        f.half_length - CLEAR_IN_FIELD_MARGIN,
-        f.half_width - CLEAR_IN_FIELD_MARGIN,
-    );
     let along = |a: f32| Vec2::new(a.cos(), a.sin());
-    let stays = |a: f32| {
-        let rest = crate::physics::ChipBall::kicked(&params, from, along(a), speed).stop_pos();
-        rest.x.abs() <= hl && rest.y.abs() <= hw
-    };
+    let stays = |a: f32| chip_rests_in_field(world, config, from, along(a), speed);
     const STEPS: usize = 20;
     (0..=STEPS)
         .map(|i| angle * (1.0 - i as f32 / STEPS as f32))

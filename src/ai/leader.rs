@@ -3,7 +3,7 @@
 
 use super::attack::{self, Decision};
 use super::motion::Obstacle;
-use super::{Context, PassPlan, Situation, Team, skills};
+use super::{Context, PassPlan, Situation, Team, rules, skills};
 use crate::command::{Kick, RobotCommand};
 use crate::config::KickMode;
 use crate::geometry::Vec2;
@@ -179,7 +179,17 @@ impl Team {
             ),
             Decision::Hold { dir } => (dir, None),
         };
-        let cmd = skills::kick_ball(
+        let (dir, kick, run_up, obs_no_ball) = self.line_up_by_our_area(
+            world,
+            leader,
+            skill,
+            ball,
+            dir,
+            kick,
+            obs_no_ball,
+            is_goalie,
+        );
+        let cmd = skills::kick_ball_with_run_up(
             skill,
             leader,
             ball,
@@ -188,6 +198,7 @@ impl Team {
             !set_piece,
             &obs_no_ball,
             &skill.limits,
+            run_up,
         );
         if let Some(k) = cmd.kick {
             tracing::debug!(
@@ -204,6 +215,73 @@ impl Team {
             // go (`observe_kick`, and the set-piece spot check above).
         }
         cmd
+    }
+
+    /// A still ball just off our defense area, to be kicked away from it: the usual run-up
+    /// spot lies in the area's obstacle, where the planner never lets the leader stand (in
+    /// grSim ours circled such balls until their attacker took one and scored). Then, and only
+    /// then, the leader plans with the area slimmed ([`rules::slim_our_area`]) and lines up
+    /// with a shorter run-up or a turned kick ([`skills::line_up`]); a turned kick is a
+    /// clearance (the pass planned along the old line is dropped). Otherwise everything is
+    /// passed through, with the usual run-up.
+    #[allow(clippy::too_many_arguments)]
+    fn line_up_by_our_area(
+        &mut self,
+        world: &World,
+        leader: &Robot,
+        skill: &SkillContext,
+        ball: &Ball,
+        dir: Vec2,
+        kick: Option<Kick>,
+        mut obstacles: Vec<Obstacle>,
+        is_goalie: bool,
+    ) -> (Vec2, Option<Kick>, f32, Vec<Obstacle>) {
+        let usual = (dir, kick, skills::RUN_UP, obstacles.clone());
+        if is_goalie || dir.norm() < 1e-6 || skills::ball_at_kicker(skill, leader, ball) {
+            return usual;
+        }
+        let dir = dir.normalize();
+        let f = &world.field;
+        let clearance = skill.limits.clearance;
+        let area = rules::our_area_obstacle(f);
+        if !area.contains(
+            skills::run_up_spot(skill, ball.pos, dir, skills::RUN_UP),
+            clearance,
+        ) {
+            return usual;
+        }
+        rules::slim_our_area(&mut obstacles, f);
+        let slim: Vec<Obstacle> = obstacles
+            .iter()
+            .filter(|o| matches!(o, Obstacle::Rect { .. }))
+            .copied()
+            .collect();
+        let blocked = |p: Vec2| slim.iter().any(|o| o.contains(p, clearance));
+        let clear_speed = self.config.kick.chip_max_speed.min(4.0);
+        let usable =
+            |d: Vec2| attack::chip_rests_in_field(world, &self.config, ball.pos, d, clear_speed);
+        let Some((turned, run_up)) = skills::line_up(skill, ball.pos, dir, blocked, usable) else {
+            return usual;
+        };
+        tracing::debug!(
+            "line up t={:.2} robot {} ball ({:.2},{:.2}) by our area: run-up {run_up:.2}, turned {:.0} deg",
+            world.time,
+            leader.id,
+            ball.pos.x,
+            ball.pos.y,
+            turned.dot(&dir).clamp(-1.0, 1.0).acos().to_degrees()
+        );
+        let kick = if turned.dot(&dir) < 0.999 {
+            self.pass = None;
+            self.held = None;
+            Some(Kick {
+                mode: KickMode::Chip,
+                speed: clear_speed,
+            })
+        } else {
+            kick
+        };
+        (turned, kick, run_up, obstacles)
     }
 
     pub(super) fn decide(

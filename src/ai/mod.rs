@@ -87,6 +87,9 @@ pub struct Context {
 const STOP_SPEED: f32 = 1.2;
 const STOP_DISTANCE: f32 = 0.5 + 0.2;
 const DEFENSE_CLEARANCE: f32 = 0.09 + 0.12;
+/// The centre of a leader lining up by our defense area may stand this far (m) plus the
+/// planner's clearance (0.12) off the area: 0.15 m, beyond the rule guard's 0.11 m.
+const LEADER_AREA_CLEARANCE: f32 = 0.03;
 /// In our set pieces the robots that do not kick keep this far from the ball (centre).
 const SET_PIECE_BALL_CLEARANCE: f32 = 0.4;
 /// Our free kicks with the ball this close to our defense area are the keeper's.

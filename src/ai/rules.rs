@@ -5,8 +5,8 @@
 
 use super::{
     Context, DEFENSE_CLEARANCE, GUARD_BALL_DISTANCE, GUARD_OWN_AREA_MARGIN,
-    GUARD_THEIR_AREA_MARGIN, NO_TOUCH_BALL_CLEARANCE, SET_PIECE_BALL_CLEARANCE, STOP_DISTANCE,
-    STOP_SPEED, Situation, Team, guard, motion, skills,
+    GUARD_THEIR_AREA_MARGIN, LEADER_AREA_CLEARANCE, NO_TOUCH_BALL_CLEARANCE,
+    SET_PIECE_BALL_CLEARANCE, STOP_DISTANCE, STOP_SPEED, Situation, Team, guard, motion, skills,
 };
 use crate::command::RobotCommand;
 use crate::geometry::{Field, Vec2};
@@ -37,7 +37,7 @@ impl Team {
             .collect();
         obs.push(area_obstacle(f, false, DEFENSE_CLEARANCE));
         if !is_goalie {
-            obs.push(area_obstacle(f, true, DEFENSE_CLEARANCE));
+            obs.push(our_area_obstacle(f));
         }
         if let Some(ball) = world.ball {
             match ctx.situation {
@@ -363,6 +363,22 @@ pub(super) fn clamp_to_situation(mut t: Vec2, f: &Field, ctx: &Context, ball: Ve
         _ => {}
     }
     t
+}
+
+/// Our defense area's obstacle as every field robot has it ([`Team::obstacles`]).
+pub(super) fn our_area_obstacle(f: &Field) -> Obstacle {
+    area_obstacle(f, true, DEFENSE_CLEARANCE)
+}
+
+/// Our defense area's obstacle shrunk to [`LEADER_AREA_CLEARANCE`] in `obstacles`, for a
+/// leader that must line up between the ball and the area: with the usual clearance (and the
+/// planner's on top, 0.33 m in all) it cannot stand behind a ball that lies less than ~0.55 m
+/// off the area. The rule guard still keeps the whole robot out of the area.
+pub(super) fn slim_our_area(obstacles: &mut [Obstacle], f: &Field) {
+    let usual = our_area_obstacle(f);
+    for o in obstacles.iter_mut().filter(|o| **o == usual) {
+        *o = area_obstacle(f, true, LEADER_AREA_CLEARANCE);
+    }
 }
 
 /// A defense area as an obstacle for the path planner, grown by `clearance` (the robot's

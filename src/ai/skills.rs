@@ -103,6 +103,33 @@ pub fn kick_ball(
     obstacles: &[Obstacle],
     limits: &MoveLimits,
 ) -> RobotCommand {
+    kick_ball_with_run_up(
+        ctx,
+        robot,
+        ball,
+        dir,
+        kick,
+        may_dribble,
+        obstacles,
+        limits,
+        RUN_UP,
+    )
+}
+
+/// [`kick_ball`] lining up `run_up` (m) behind the ball's touch point instead of [`RUN_UP`]
+/// (see [`line_up`]).
+#[allow(clippy::too_many_arguments)]
+pub fn kick_ball_with_run_up(
+    ctx: &SkillContext,
+    robot: &Robot,
+    ball: &Ball,
+    dir: Vec2,
+    kick: Option<Kick>,
+    may_dribble: bool,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+    run_up: f32,
+) -> RobotCommand {
     let dir = if dir.norm() > 1e-6 {
         dir.normalize()
     } else {
@@ -152,13 +179,20 @@ pub fn kick_ball(
         };
     }
     // Get behind the ball first, keeping clear of it while on the wrong side.
-    let behind = ball.pos - dir * (touch + RUN_UP);
+    let behind = run_up_spot(ctx, ball.pos, dir, run_up);
     let mut obs: Vec<Obstacle> = obstacles.to_vec();
     let wrong_side = along > -touch - 0.05 || lateral > 0.08;
     if wrong_side {
+        // A short run-up's spot lies closer to the ball: a smaller circle round the ball, so
+        // that the planner does not push that spot away.
+        let radius = if run_up < RUN_UP {
+            (touch + run_up - limits.clearance - 0.005).clamp(0.0, 0.1)
+        } else {
+            0.1
+        };
         obs.push(Obstacle::Circle {
             center: ball.pos,
-            radius: 0.1,
+            radius,
         });
     }
     let goal = if (robot.pos - behind).norm() < 0.04 && heading_err < 0.12 {
@@ -187,6 +221,46 @@ pub fn kick_ball(
         kick: None,
         dribbler: 0.0,
     }
+}
+
+/// Where [`kick_ball_with_run_up`] lines up (the robot's centre) to kick a ball at `ball` along
+/// the unit vector `dir`.
+pub fn run_up_spot(ctx: &SkillContext, ball: Vec2, dir: Vec2, run_up: f32) -> Vec2 {
+    ball - dir * (ctx.touch_distance() + run_up)
+}
+
+/// The shortest run-up (m) [`line_up`] takes: its spot stays clear of the zone that keeps a
+/// robot on the ball's wrong side from brushing it (0.137 m from the ball's centre).
+const SHORTEST_RUN_UP: f32 = 0.06;
+
+/// A kick along `dir` whose run-up spot lies where the robot may not stand (`blocked`, e.g. in
+/// our defense area's clearance, for a ball just off the area kicked away from it): the
+/// direction and run-up to take instead. A shorter run-up (down to [`SHORTEST_RUN_UP`]) along
+/// `dir`, else the nearest direction up to 90° off (10° steps) that `usable` accepts with a
+/// spot the robot can reach with some run-up; `None` when none can. A spot the planner pushes
+/// away is never reached: in grSim ours circled such still balls until their attacker took one
+/// and scored.
+pub fn line_up(
+    ctx: &SkillContext,
+    ball: Vec2,
+    dir: Vec2,
+    blocked: impl Fn(Vec2) -> bool,
+    usable: impl Fn(Vec2) -> bool,
+) -> Option<(Vec2, f32)> {
+    let longest = |dir: Vec2| {
+        let mut r = RUN_UP;
+        while r > SHORTEST_RUN_UP + 1e-4 && blocked(run_up_spot(ctx, ball, dir, r)) {
+            r -= 0.01;
+        }
+        (!blocked(run_up_spot(ctx, ball, dir, r))).then_some(r)
+    };
+    longest(dir).map(|r| (dir, r)).or_else(|| {
+        (1..=9)
+            .flat_map(|k| [k as f32, -(k as f32)])
+            .map(|k| nalgebra::Rotation2::new((k * 10.0f32).to_radians()) * dir)
+            .filter(|d| usable(*d))
+            .find_map(|d| longest(d).map(|r| (d, r)))
+    })
 }
 
 /// Turns towards `face` with the ball on the dribbler, the robot's centre circling the ball so

@@ -158,6 +158,13 @@ impl Stats {
                         }
                         self.shot_in_flight = Some(team);
                     } else {
+                        tracing::debug!(
+                            "kicked by {team:?} {id} t={:.2} at ({:.2},{:.2}) {:?}",
+                            world.time,
+                            world.ball.pos.x,
+                            world.ball.pos.y,
+                            e
+                        );
                         self.teams[ti].passes.attempted += 1;
                         self.pass_in_flight = Some((team, id));
                     }
@@ -175,6 +182,12 @@ impl Stats {
                     }
                     if let Some((kt, kid)) = self.pass_in_flight {
                         if (kt, kid) != (team, id) {
+                            tracing::debug!(
+                                "pass by {kt:?} {kid} t={:.2} ended at {team:?} {id} at ({:.2},{:.2})",
+                                world.time,
+                                world.ball.pos.x,
+                                world.ball.pos.y
+                            );
                             if kt == team {
                                 self.teams[team_index(team)].passes.completed += 1;
                             }
