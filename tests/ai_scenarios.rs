@@ -473,6 +473,37 @@ fn a_free_kick_by_the_touch_line_is_taken_with_an_opponent_behind_the_leader() {
     );
 }
 
+/// grSim against press (ninth session): a still ball 0.10 m off the front of our defense
+/// area, their robot 0.16 m from it on the field side. No field robot can line up behind a
+/// ball that close to the area (its centre must keep 0.11 m off it), and the keeper left it
+/// because the opponent was nearer: nobody played it for ten seconds. The keeper takes a
+/// contested ball that close to its area; it is played away within 3 s, not into our goal.
+#[test]
+fn a_contested_ball_too_close_to_our_area_for_the_field_is_the_keepers() {
+    let ball = Vec2::new(-4.10, -1.67);
+    let mut s = Scenario::new(
+        &[
+            (9, Vec2::new(-5.82, -0.34)),
+            (1, Vec2::new(-3.78, -1.93)),
+            (3, Vec2::new(-4.10, -1.91)),
+            (6, Vec2::new(-3.81, -1.37)),
+        ],
+        &[(8, Vec2::new(-3.94, -1.67)), (7, Vec2::new(-3.55, -1.58))],
+        ball,
+        Vec2::zeros(),
+    );
+    let kicked = s.run_until(&ctx(Situation::Running), 3.0, |s| first_kicker(s).is_some());
+    let kicker = first_kicker(&s);
+    let own_goal = s.run_until(&ctx(Situation::Running), 2.0, in_our_goal);
+    assert!(
+        kicked.is_some() && own_goal.is_none(),
+        "kicked after {kicked:?} by {kicker:?}, in our goal: {}; ball {:?}, keeper {:?}",
+        own_goal.is_some(),
+        s.world.ball.pos,
+        s.robot(TeamColor::Blue, 9).pos
+    );
+}
+
 /// Which of ours kicked first, if any did.
 fn first_kicker(s: &Scenario) -> Option<u32> {
     s.events.iter().find_map(|(_, e)| match e {

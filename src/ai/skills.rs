@@ -664,11 +664,18 @@ fn keeper_takes_ball(
         && !(reach.leaves_contested && keeper_leaves_contested(ctx, keeper, ball, opponents))
 }
 
+/// A contested ball nearer our defense area than this (m) stays the keeper's: a field robot's
+/// centre keeps 0.11 m off the area (the rule guard), so it cannot line up behind a ball that
+/// close to kick it away from the area. In grSim a still ball 0.10 m off the front of our
+/// area, their robot 0.16 m from it, was played by nobody of ours for ten seconds.
+const KEEPER_KEEPS_CONTESTED_WITHIN: f32 = 0.12;
+
 /// Whether the keeper leaves a ball outside its area to the field robots and guards the goal:
 /// an opponent is nearer the ball than the keeper is (a ball on the keeper's dribbler it
-/// keeps). In grSim our keeper went for a still ball 0.14 m off the side of its area by the
-/// goal line with an attacker 0.2 m from it; the attacker shot along the goal line into the
-/// goal the keeper had left.
+/// keeps, and one too close to the area for the field, [`KEEPER_KEEPS_CONTESTED_WITHIN`]). In
+/// grSim our keeper went for a still ball 0.14 m off the side of its area by the goal line
+/// with an attacker 0.2 m from it; the attacker shot along the goal line into the goal the
+/// keeper had left.
 fn keeper_leaves_contested(
     ctx: &SkillContext,
     keeper: &Robot,
@@ -676,7 +683,7 @@ fn keeper_leaves_contested(
     opponents: &[Vec2],
 ) -> bool {
     let mine = (keeper.pos - ball.pos).norm();
-    !ctx.field.in_our_defense_area(ball.pos, 0.0)
+    !ctx.field.in_our_defense_area(ball.pos, KEEPER_KEEPS_CONTESTED_WITHIN)
         && !ball_at_kicker(ctx, keeper, ball)
         && opponents.iter().any(|o| (o - ball.pos).norm() < mine)
 }

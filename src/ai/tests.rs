@@ -325,14 +325,23 @@ fn a_ball_dribbled_along_our_area_is_the_fields_and_a_slow_one_the_keepers() {
             .is_some(),
         "nobody of ours goes for a ball dribbled past our area"
     );
-    // Still, with their attacker nearer to it than our keeper: the field's too (the keeper
-    // guards the goal: `skills::keeper_leaves_contested`).
-    let still = Ball::at_rest(moving.pos);
+    // Still, 0.14 m off the area with their attacker nearer to it than our keeper: the
+    // field's too (the keeper guards the goal: `skills::keeper_leaves_contested`).
+    let still = Ball::at_rest(Vec2::new(-4.06, -0.99));
     w.ball = Some(still);
     assert!(
         team.pick_leader(&w, &field, &running, &skill, &still)
             .is_some(),
         "nobody of ours goes for a contested still ball by our area"
+    );
+    // 0.08 m off, too close for a field robot to line up behind it: the keeper's, contested
+    // or not.
+    let still = Ball::at_rest(moving.pos);
+    w.ball = Some(still);
+    assert!(
+        team.pick_leader(&w, &field, &running, &skill, &still)
+            .is_none(),
+        "a contested still ball 0.08 m off our area is the keeper's"
     );
     // Still and nobody of theirs nearer: the keeper's.
     w.theirs[0].pos = Vec2::new(-1.0, -3.0);
