@@ -683,7 +683,8 @@ fn keeper_leaves_contested(
     opponents: &[Vec2],
 ) -> bool {
     let mine = (keeper.pos - ball.pos).norm();
-    !ctx.field.in_our_defense_area(ball.pos, KEEPER_KEEPS_CONTESTED_WITHIN)
+    !ctx.field
+        .in_our_defense_area(ball.pos, KEEPER_KEEPS_CONTESTED_WITHIN)
         && !ball_at_kicker(ctx, keeper, ball)
         && opponents.iter().any(|o| (o - ball.pos).norm() < mine)
 }
