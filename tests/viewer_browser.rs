@@ -240,8 +240,15 @@ fn is_label(p: &[u64]) -> bool {
     p.iter().all(|&c| c > 170) || p.iter().all(|&c| c < 70)
 }
 
-/// Each robot's disc is mostly its team's colour where the label leaves it (edges blend),
-/// and nowhere the other team's.
+/// The chosen pass / shot layer's magenta (#ff3df2) and its blends with a blue or a yellow
+/// disc: the decision's arrow is drawn over the robots, and in CI it once crossed one as the
+/// page was sampled.
+fn is_decision_overlay(p: &[u64]) -> bool {
+    p[0] > 150 && p[1] < 150 && p[2] > 100
+}
+
+/// Each robot's disc is mostly its team's colour where the label (and the decision's arrow
+/// across it) leaves it (edges blend), and nowhere the other team's.
 fn check_robot_colours(robots: &Value) {
     for r in robots.as_array().unwrap() {
         let samples: Vec<Vec<u64>> = r["rgb"]
@@ -261,7 +268,10 @@ fn check_robot_colours(robots: &Value) {
                 "blue" => (is_blue, is_yellow),
                 _ => (is_yellow, is_blue),
             };
-        let coloured: Vec<&Vec<u64>> = samples.iter().filter(|p| !is_label(p)).collect();
+        let coloured: Vec<&Vec<u64>> = samples
+            .iter()
+            .filter(|p| !is_label(p) && !is_decision_overlay(p))
+            .collect();
         let mine = coloured.iter().filter(|p| own(p)).count();
         assert!(
             mine >= 5 && 3 * mine >= 2 * coloured.len() && !samples.iter().any(|p| other(p)),
