@@ -1,7 +1,7 @@
 //! The ball holder's choice: shoot, pass (the paper's best CACOP), or clear.
 
 use super::motion::{dist_point_segment, dist_segment_segment};
-use super::skills::best_shot;
+use super::skills::{self, best_shot};
 use crate::command::Kick;
 use crate::config::{Config, KickMode};
 use crate::geometry::Vec2;
@@ -208,7 +208,7 @@ pub fn clearance(world: &World, leader: &Robot, ball: &Ball, config: &Config) ->
     if pressed {
         return first_time_clearance(world, leader, ball, config);
     }
-    let speed = config.kick.chip_max_speed.min(4.0);
+    let speed = skills::clearance_speed(config);
     let dir = stay_in_field(world, config, from, angle, speed);
     Decision::Clear { dir, speed }
 }
@@ -222,7 +222,7 @@ fn first_time_clearance(world: &World, leader: &Robot, ball: &Ball, config: &Con
     } else {
         0.0
     };
-    let speed = config.kick.chip_max_speed.min(4.0);
+    let speed = skills::clearance_speed(config);
     let dir = stay_in_field(world, config, ball.pos, angle, speed);
     Decision::Clear { dir, speed }
 }

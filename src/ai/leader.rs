@@ -236,42 +236,35 @@ impl Team {
         mut obstacles: Vec<Obstacle>,
         is_goalie: bool,
     ) -> (Vec2, Option<Kick>, f32, Vec<Obstacle>) {
-        let usual = (dir, kick, skills::RUN_UP, obstacles.clone());
         if is_goalie || dir.norm() < 1e-6 || skills::ball_at_kicker(skill, leader, ball) {
-            return usual;
+            return (dir, kick, skills::RUN_UP, obstacles);
         }
-        let dir = dir.normalize();
+        let unit = dir.normalize();
         let f = &world.field;
         let clearance = skill.limits.clearance;
-        let area = rules::our_area_obstacle(f);
-        if !area.contains(
-            skills::run_up_spot(skill, ball.pos, dir, skills::RUN_UP),
-            clearance,
-        ) {
-            return usual;
+        let usual_spot = skills::run_up_spot(skill, ball.pos, unit, skills::RUN_UP);
+        if !rules::our_area_obstacle(f).contains(usual_spot, clearance) {
+            return (dir, kick, skills::RUN_UP, obstacles);
         }
-        rules::slim_our_area(&mut obstacles, f);
-        let slim: Vec<Obstacle> = obstacles
-            .iter()
-            .filter(|o| matches!(o, Obstacle::Rect { .. }))
-            .copied()
-            .collect();
-        let blocked = |p: Vec2| slim.iter().any(|o| o.contains(p, clearance));
-        let clear_speed = self.config.kick.chip_max_speed.min(4.0);
+        // (Their area lies metres away from a ball this close to ours.)
+        let slim = rules::slim_area_obstacle(f);
+        let blocked = |p: Vec2| slim.contains(p, clearance);
+        let clear_speed = skills::clearance_speed(&self.config);
         let usable =
             |d: Vec2| attack::chip_rests_in_field(world, &self.config, ball.pos, d, clear_speed);
-        let Some((turned, run_up)) = skills::line_up(skill, ball.pos, dir, blocked, usable) else {
-            return usual;
+        let Some((turned, run_up)) = skills::line_up(skill, ball.pos, unit, blocked, usable) else {
+            return (dir, kick, skills::RUN_UP, obstacles);
         };
+        rules::slim_our_area(&mut obstacles, f);
         tracing::debug!(
             "line up t={:.2} robot {} ball ({:.2},{:.2}) by our area: run-up {run_up:.2}, turned {:.0} deg",
             world.time,
             leader.id,
             ball.pos.x,
             ball.pos.y,
-            turned.dot(&dir).clamp(-1.0, 1.0).acos().to_degrees()
+            turned.dot(&unit).clamp(-1.0, 1.0).acos().to_degrees()
         );
-        let kick = if turned.dot(&dir) < 0.999 {
+        let kick = if turned.dot(&unit) < 0.999 {
             self.pass = None;
             self.held = None;
             Some(Kick {

@@ -377,8 +377,13 @@ pub(super) fn our_area_obstacle(f: &Field) -> Obstacle {
 pub(super) fn slim_our_area(obstacles: &mut [Obstacle], f: &Field) {
     let usual = our_area_obstacle(f);
     for o in obstacles.iter_mut().filter(|o| **o == usual) {
-        *o = area_obstacle(f, true, LEADER_AREA_CLEARANCE);
+        *o = slim_area_obstacle(f);
     }
+}
+
+/// Our defense area's obstacle as [`slim_our_area`] leaves it.
+pub(super) fn slim_area_obstacle(f: &Field) -> Obstacle {
+    area_obstacle(f, true, LEADER_AREA_CLEARANCE)
 }
 
 /// A defense area as an obstacle for the path planner, grown by `clearance` (the robot's

@@ -223,6 +223,12 @@ pub fn kick_ball_with_run_up(
     }
 }
 
+/// The chip speed of every clearance (the leader's and the keeper's): at most 4 m/s, short of
+/// the chip limit.
+pub fn clearance_speed(config: &Config) -> f32 {
+    config.kick.chip_max_speed.min(4.0)
+}
+
 /// Where [`kick_ball_with_run_up`] lines up (the robot's centre) to kick a ball at `ball` along
 /// the unit vector `dir`.
 pub fn run_up_spot(ctx: &SkillContext, ball: Vec2, dir: Vec2, run_up: f32) -> Vec2 {
@@ -566,7 +572,7 @@ pub fn goalie(
     if keeper_takes_ball(ctx, robot, ball, opponents, reach) {
         let kick = Kick {
             mode: KickMode::Chip,
-            speed: ctx.config.kick.chip_max_speed.min(4.0),
+            speed: clearance_speed(ctx.config),
         };
         let dir = keeper_clearance(ctx, ball.pos, kick.speed, opponents);
         if keeper_can_get_behind(ctx, ball.pos, dir) || ball_at_kicker(ctx, robot, ball) {
@@ -852,7 +858,7 @@ fn post_to_post_block(ctx: &SkillContext, ball: Vec2, usual: Vec2) -> Option<Vec
 /// and walls.
 fn keeper_can_get_behind(ctx: &SkillContext, ball: Vec2, dir: Vec2) -> bool {
     let f = ctx.field;
-    let behind = ball - dir * (ctx.touch_distance() + RUN_UP);
+    let behind = run_up_spot(ctx, ball, dir, RUN_UP);
     let run_off = f.boundary_width * 0.5 - 0.02;
     let inside = behind.x >= -f.half_length - run_off && behind.y.abs() <= f.half_width + run_off;
     // The posts and side walls: a robot centre needs its radius and a little more from them.
