@@ -4,9 +4,8 @@
 //! physics noise; both tries are printed).
 //!
 //! grSim is not part of this repository. The test finds its start script through
-//! `TIKITAKA_GRSIM` (the path of `grsim.sh`), else at `../shared/tools/grsim/grsim.sh` beside the
-//! checkout; without one it says that it skipped, unless `TIKITAKA_REQUIRE_GRSIM=1` (CI), where
-//! it fails. grSim binds fixed ports (one per machine): a grSim already running is not touched
+//! `TIKITAKA_GRSIM` (the path of `grsim.sh`); without one it says that it skipped, unless
+//! `TIKITAKA_REQUIRE_GRSIM=1` (CI), where it fails. grSim binds fixed ports (one per machine): a grSim already running is not touched
 //! (the test then skips, or fails where grSim is required: stop it first).
 
 mod common;

@@ -42,16 +42,12 @@ pub fn json(out: &std::process::Output) -> serde_json::Value {
     })
 }
 
-/// grSim's start script: `TIKITAKA_GRSIM` (the path of `grsim.sh`), else
-/// `../shared/tools/grsim/grsim.sh` beside the checkout.
+/// grSim's start script: `TIKITAKA_GRSIM` (the path of `grsim.sh`). grSim is an external
+/// program, not part of the repository; `.ci/run` sets the variable where the project's
+/// build of grSim sits beside the checkout.
 #[allow(dead_code)]
 pub fn grsim_script() -> Option<std::path::PathBuf> {
-    if let Some(p) = std::env::var_os("TIKITAKA_GRSIM") {
-        return Some(std::path::PathBuf::from(p));
-    }
-    let beside =
-        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/grsim/grsim.sh");
-    beside.exists().then_some(beside)
+    std::env::var_os("TIKITAKA_GRSIM").map(std::path::PathBuf::from)
 }
 
 /// Skips (with one line saying why), or fails where grSim is required
@@ -77,7 +73,7 @@ impl GrSim {
     /// binds fixed ports (one per machine): one already running makes the start fail.
     pub fn start(name: &str) -> Option<Self> {
         let Some(script) = grsim_script() else {
-            skip_without_grsim("no grSim found (TIKITAKA_GRSIM unset, no ../shared/tools/grsim)");
+            skip_without_grsim("no grSim found (TIKITAKA_GRSIM unset)");
             return None;
         };
         let home =
