@@ -598,3 +598,72 @@ fn the_keeper_leaves_a_contested_ball_off_its_area_to_the_field() {
         "the keeper left its goal for the ball: y up to {keeper_farthest}"
     );
 }
+
+/// Against `press`, a third of our kicks that were not shots went into the presser standing
+/// against the ball's far side (six matches: 125; a chip only rises over a body after ~0.2 m),
+/// and bounced back, out, or to them. With a robot of theirs against the ball, in our half and
+/// theirs, from straight behind and from the side, ours turns the kick away from it (taking
+/// the ball on the dribbler and pivoting): the first kick comes within 2 s and never touches
+/// the presser; before, every one of these hit it.
+#[test]
+fn a_ball_with_a_presser_against_its_far_side_is_kicked_past_it() {
+    let mut failed = Vec::new();
+    for (ours, ball, presser) in [
+        (
+            Vec2::new(-1.5, 0.0),
+            Vec2::new(-1.0, 0.0),
+            Vec2::new(-0.87, 0.0),
+        ),
+        (
+            Vec2::new(-1.5, 0.3),
+            Vec2::new(-1.0, 0.0),
+            Vec2::new(-0.88, -0.05),
+        ),
+        (
+            Vec2::new(0.5, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.13, 0.0),
+        ),
+        (
+            Vec2::new(0.5, 1.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.12, 1.05),
+        ),
+        (
+            Vec2::new(-3.0, 2.0),
+            Vec2::new(-2.5, 2.0),
+            Vec2::new(-2.4, 1.93),
+        ),
+    ] {
+        let mut s = Scenario::new(
+            &[
+                (9, Vec2::new(-5.8, 0.0)),
+                (1, ours),
+                (2, Vec2::new(2.0, 2.5)),
+                (3, Vec2::new(1.0, -2.5)),
+            ],
+            &[(0, Vec2::new(5.8, 0.0)), (1, presser)],
+            ball,
+            Vec2::zeros(),
+        );
+        let running = ctx(Situation::Running);
+        let kicked = s.run_until(&running, 2.0, |s| first_kicker(s).is_some());
+        // What the ball touches in the half second after the kick.
+        s.run_until(&running, 0.5, |_| false);
+        let hit_presser = s.events.iter().any(|(_, e)| {
+            matches!(
+                e,
+                WorldEvent::Touch {
+                    team: TeamColor::Yellow,
+                    ..
+                }
+            )
+        });
+        if kicked.is_none() || hit_presser {
+            failed.push(format!(
+                "ours {ours:?} ball {ball:?}: kicked after {kicked:?}, hit the presser: {hit_presser}"
+            ));
+        }
+    }
+    assert!(failed.is_empty(), "{failed:#?}");
+}

@@ -171,6 +171,63 @@ pub fn lane_blocked(
     })
 }
 
+/// How far along the ground (m) a chip kicked at `speed` flies lower than a robot's top: until
+/// the ball's underside rises above `robot.height` it hits a body in its way like a flat ball
+/// (about 0.19 m at 4–5 m/s). The whole flight when it never rises that high.
+pub fn chip_low_reach(config: &Config, speed: f32) -> f32 {
+    let angle = config.ball.chip.angle_deg.to_radians();
+    let g = config.ball.chip.gravity;
+    let (vh, vz) = (speed * angle.cos(), speed * angle.sin());
+    let clear = config.robot.height + crate::ai::skills::BALL_RADIUS;
+    let disc = vz * vz - 2.0 * g * clear;
+    if disc >= 0.0 && g > 0.0 {
+        vh * (vz - disc.sqrt()) / g
+    } else {
+        f32::MAX
+    }
+}
+
+/// A ball whose centre passes this close (m) to a robot's centre touches its body (radius 0.09,
+/// the ball's 0.0215).
+pub const CONTACT_REACH: f32 = 0.09 + 0.0215;
+/// How far (m) from the ball [`kick_hits_body`] looks for bodies in a flat kick's way (beyond,
+/// [`lane_blocked`] and the shot's open angle judge the lane).
+const FLAT_NEAR_PATH: f32 = 0.4;
+
+/// Whether a kick from `from` along the unit vector `dir` runs into a robot's body (either
+/// team's, not the `kicker`'s) before it is clear of bodies: a chip before it rises over them
+/// ([`chip_low_reach`]), a flat ball within [`FLAT_NEAR_PATH`]. Against `press` a leader chipped
+/// into the presser standing against the ball, again and again (six matches: 125 kicks, a third
+/// of all our kicks that were not shots; some bounced out or back towards our goal): the sweep
+/// counts a robot only once its centre reaches the ball, and a chip was thought to fly over.
+/// Bodies level with or behind the ball are never hit: the ball moves away from them. `margin`
+/// (m) widens the bodies (for the kick's error).
+#[allow(clippy::too_many_arguments)]
+pub fn kick_hits_body(
+    world: &World,
+    config: &Config,
+    from: Vec2,
+    dir: Vec2,
+    mode: KickMode,
+    speed: f32,
+    kicker: u32,
+    margin: f32,
+) -> bool {
+    let len = match mode {
+        KickMode::Chip => chip_low_reach(config, speed).min(FLAT_NEAR_PATH),
+        KickMode::Flat => FLAT_NEAR_PATH,
+    };
+    let to = from + dir * len;
+    let others = world
+        .theirs
+        .iter()
+        .chain(world.ours.iter().filter(|r| r.id != kicker));
+    others.into_iter().any(|r| {
+        (r.pos - from).dot(&dir) > 0.0
+            && dist_point_segment(r.pos, from, to) < CONTACT_REACH + margin
+    })
+}
+
 /// An opponent's centre this close to the ball (m) has it or is about to play it.
 pub const CONTESTED_WITHIN: f32 = 0.3;
 

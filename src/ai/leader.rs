@@ -10,6 +10,43 @@ use crate::geometry::Vec2;
 use crate::world::{Ball, Robot, World};
 use skills::SkillContext;
 
+/// A leader this close to a contested ball (m, centre to centre) that must turn its kick by
+/// more than [`GRAB_TURN`] away from the side it comes from takes the ball on the dribbler and
+/// pivots ([`grab_first`]).
+const GRAB_WITHIN: f32 = 0.5;
+/// See [`GRAB_WITHIN`] (rad).
+const GRAB_TURN: f32 = 0.7;
+
+/// How many 10° steps either way [`Team::escape_body_at_ball`] looks for a free direction.
+const ESCAPE_STEPS: usize = 18;
+/// ... and never further than this (rad) from straight up the field.
+const ESCAPE_MAX_OFF_FORWARD: f32 = 110.0 * std::f32::consts::PI / 180.0;
+/// The softer chip (m/s) an escape takes where the clearance's would go out (it rests ~2.2 m
+/// away, the clearance's ~4 m).
+const ESCAPE_SOFT_SPEED: f32 = 3.0;
+/// How much (m) wider than their bodies [`Team::escape_body_at_ball`] takes robots when it
+/// starts an escape (for the kick's error); a kept escape is dropped only for a true touch.
+const ESCAPE_MARGIN: f32 = 0.015;
+/// How long (s) an escape is kept at most while its way stays free.
+const ESCAPE_KEPT: f64 = 1.0;
+/// An escape's ball never comes to rest within this (m) of our defense area.
+const ESCAPE_KEEPS_OFF_OUR_AREA: f32 = 1.0;
+
+/// Whether the leader should take the ball on its dribbler from the side it comes from, and
+/// turn with it, rather than walk round it to kick along `dir`: with an opponent at the ball
+/// ([`attack::contested`]), close to it, for a turn over [`GRAB_TURN`]. Walking round the ball
+/// next to a robot is what the planner's robot clearance forbids (a leader stood still by a
+/// presser), and slow; a pivot with the ball takes a third of a second.
+fn grab_first(world: &World, skill: &SkillContext, leader: &Robot, ball: &Ball, dir: Vec2) -> bool {
+    let to_ball = ball.pos - leader.pos;
+    dir.norm() > 1e-6
+        && to_ball.norm() < GRAB_WITHIN
+        && to_ball.norm() > 1e-6
+        && !skills::ball_at_kicker(skill, leader, ball)
+        && attack::contested(world, ball)
+        && to_ball.normalize().dot(&dir.normalize()) < GRAB_TURN.cos()
+}
+
 impl Team {
     /// The robot that plays the ball: the pass receiver once the ball is on its way, else the
     /// one that reaches the ball first (never the set-piece kicker under the double-touch ban).
@@ -189,17 +226,29 @@ impl Team {
             obs_no_ball,
             is_goalie,
         );
-        let cmd = skills::kick_ball_with_run_up(
-            skill,
-            leader,
-            ball,
-            dir,
-            kick,
-            !set_piece,
-            &obs_no_ball,
-            &skill.limits,
-            run_up,
-        );
+        let (dir, kick) = if set_piece {
+            (dir, kick)
+        } else {
+            self.escape_body_at_ball(world, leader, ball, dir, kick)
+        };
+        let grab = !set_piece && kick.is_some() && grab_first(world, skill, leader, ball, dir);
+        let cmd = if grab {
+            // Take the ball on the dribbler from the side the leader comes from; once it is
+            // there, the turn is a pivot (`kick_ball`'s dribble branch).
+            skills::take_on_dribbler(skill, leader, ball, &obs_no_ball, &skill.limits)
+        } else {
+            skills::kick_ball_with_run_up(
+                skill,
+                leader,
+                ball,
+                dir,
+                kick,
+                !set_piece,
+                &obs_no_ball,
+                &skill.limits,
+                run_up,
+            )
+        };
         if let Some(k) = cmd.kick {
             tracing::debug!(
                 "kick t={:.2} robot {} at ({:.2},{:.2}) facing {:.1} deg, wanted {:.1} deg: {k:?} ({decision:?})",
@@ -215,6 +264,104 @@ impl Team {
             // go (`observe_kick`, and the set-piece spot check above).
         }
         cmd
+    }
+
+    /// A kick that would run into a body standing at the ball ([`attack::kick_hits_body`],
+    /// e.g. a presser against the ball's far side): the leader turns it instead, to the free
+    /// direction nearest the wanted one (10° steps, within 110° of straight up the field, never
+    /// at our goal), as a clearance chip (or a softer one, [`ESCAPE_SOFT_SPEED`]) that comes to
+    /// rest in the field and off our area; the pass planned along the old line is
+    /// dropped, and the escape kept (`escape`, up to [`ESCAPE_KEPT`]) while the leader turns.
+    /// Otherwise, and when no direction is free, everything is passed through.
+    fn escape_body_at_ball(
+        &mut self,
+        world: &World,
+        leader: &Robot,
+        ball: &Ball,
+        dir: Vec2,
+        kick: Option<Kick>,
+    ) -> (Vec2, Option<Kick>) {
+        let Some(k) = kick.filter(|_| dir.norm() > 1e-6) else {
+            return (dir, kick);
+        };
+        let unit = dir.normalize();
+        let config = &self.config;
+        let chip = |speed| Kick {
+            mode: KickMode::Chip,
+            speed,
+        };
+        // An escape under way is kept while its way stays free (a clearance "from the side the
+        // leader comes from" turns as the leader pivots, and a new escape from it would swing
+        // back and forth).
+        if let Some((id, d, speed, since)) = self.escape
+            && id == leader.id
+            && world.time - since < ESCAPE_KEPT
+            && !attack::kick_hits_body(world, config, ball.pos, d, KickMode::Chip, speed, id, 0.0)
+        {
+            return (d, Some(chip(speed)));
+        }
+        self.escape = None;
+        let margin = ESCAPE_MARGIN;
+        if !attack::kick_hits_body(
+            world, config, ball.pos, unit, k.mode, k.speed, leader.id, margin,
+        ) {
+            return (dir, kick);
+        }
+        let f = &world.field;
+        let at_our_goal = |d: Vec2| {
+            d.x < 0.0 && {
+                let y = ball.pos.y + d.y * (-f.half_length - ball.pos.x) / d.x;
+                y.abs() < f.goal_width / 2.0 + 0.5
+            }
+        };
+        // Where a clearance may come to rest: in the field, and not before our goal.
+        let rests_well = |d: Vec2, speed: f32| {
+            let rest = crate::physics::ChipBall::kicked(&config.ball_params(), ball.pos, d, speed)
+                .stop_pos();
+            attack::chip_rests_in_field(world, config, ball.pos, d, speed)
+                && !f.in_our_defense_area(rest, ESCAPE_KEEPS_OFF_OUR_AREA)
+        };
+        let speeds = [skills::clearance_speed(config), ESCAPE_SOFT_SPEED];
+        // Turned from the way the leader faces once it is at the ball (the pivot is what takes
+        // the time), from the wanted way before.
+        let heading = Vec2::new(leader.orientation.cos(), leader.orientation.sin());
+        let from_dir = if (ball.pos - leader.pos).norm() < GRAB_WITHIN {
+            heading
+        } else {
+            unit
+        };
+        let free = (0..=ESCAPE_STEPS)
+            .flat_map(|k| [k as f32, -(k as f32)])
+            .map(|k| nalgebra::Rotation2::new((k * 10.0f32).to_radians()) * from_dir)
+            .filter(|d| d.x >= ESCAPE_MAX_OFF_FORWARD.cos() && !at_our_goal(*d))
+            .flat_map(|d| speeds.map(|s| (d, s)))
+            .find(|&(d, speed)| {
+                !attack::kick_hits_body(
+                    world,
+                    config,
+                    ball.pos,
+                    d,
+                    KickMode::Chip,
+                    speed,
+                    leader.id,
+                    margin,
+                ) && rests_well(d, speed)
+            });
+        let Some((turned, speed)) = free else {
+            return (dir, kick);
+        };
+        tracing::debug!(
+            "escape t={:.2} robot {} ball ({:.2},{:.2}): a body in the kick's way, turned {:.0} deg",
+            world.time,
+            leader.id,
+            ball.pos.x,
+            ball.pos.y,
+            turned.dot(&unit).clamp(-1.0, 1.0).acos().to_degrees(),
+        );
+        self.pass = None;
+        self.held = None;
+        self.escape = Some((leader.id, turned, speed, world.time));
+        (turned, Some(chip(speed)))
     }
 
     /// A still ball just off our defense area, to be kicked away from it: the usual run-up

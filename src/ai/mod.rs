@@ -149,6 +149,9 @@ pub struct Team {
     /// The leader's last shot or clearance (leader, decision, since), kept briefly so the robot
     /// can line up instead of chasing an aim point that moves every frame.
     held: Option<(u32, Decision, f64)>,
+    /// The leader's turned kick away from a body at the ball (leader, direction, chip speed,
+    /// since; see `Team::escape_body_at_ball`), kept while the leader turns to it.
+    escape: Option<(u32, Vec2, f32, f64)>,
     /// What each robot did last tick: (id, role, target), for tests and tracing.
     pub roles: Vec<(u32, String, Vec2)>,
     /// `TIKITAKA_TRACE_ROBOT=id[,id…]` (or `all`) prints those robots' roles, targets and
@@ -227,6 +230,7 @@ impl Team {
             last_situation: None,
             set_piece_ball: None,
             held: None,
+            escape: None,
             roles: Vec::new(),
             trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT")
                 .ok()

@@ -269,6 +269,63 @@ pub fn line_up(
     })
 }
 
+/// The speed (m/s) at which [`take_on_dribbler`] meets the ball: slow enough for the dribbler
+/// to catch it (within 2 m/s of it, grSim's and ours), not so slow that the last centimetres
+/// take long.
+const TAKE_SPEED: f32 = 0.4;
+
+/// Drives straight onto the ball from where the robot is, facing it, dribbler on, braking to
+/// [`TAKE_SPEED`] as it arrives, so that the ball ends up on the dribbler without a walk round
+/// it; then [`kick_ball`]'s pivot turns with it. A leader that must turn its kick a long way
+/// next to an opponent at the ball takes it this way. Only the defense areas are kept out of
+/// (the robots round the ball are what it is taken from).
+pub fn take_on_dribbler(
+    ctx: &SkillContext,
+    robot: &Robot,
+    ball: &Ball,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+) -> RobotCommand {
+    let to_ball = ball.pos - robot.pos;
+    let dist = to_ball.norm();
+    let u = if dist > 1e-6 {
+        to_ball / dist
+    } else {
+        Vec2::new(robot.orientation.cos(), robot.orientation.sin())
+    };
+    let face = angle_of(u);
+    // Not yet facing the ball: stop 5 cm short, so that the body's side does not bump it away.
+    let short = if wrap(face - robot.orientation).abs() > 0.3 {
+        0.05
+    } else {
+        0.0
+    };
+    let gap = (dist - ctx.touch_distance() - short).max(0.0);
+    let speed = (2.0 * limits.acc_max * gap)
+        .sqrt()
+        .clamp(0.0, limits.vel_max);
+    let speed = if short > 0.0 {
+        speed
+    } else {
+        speed.max(TAKE_SPEED)
+    };
+    let vel = super::motion::cap(u * speed + ball.vel, limits.vel_max);
+    RobotCommand {
+        id: robot.id,
+        vel: super::motion::keep_out_of_areas(robot.pos, vel, obstacles, limits),
+        angular: turn_to(
+            robot.orientation,
+            robot.angular_vel,
+            face,
+            ctx.config.robot.vel_max_w,
+            ctx.config.robot.acc_max_w,
+            ctx.period,
+        ),
+        kick: None,
+        dribbler: 1.0,
+    }
+}
+
 /// Turns towards `face` with the ball on the dribbler, the robot's centre circling the ball so
 /// the ball stays where it is.
 fn pivot_with_ball(
