@@ -478,6 +478,12 @@ impl<W: Write> MatchRunner<W> {
                     touches: self.stats.touches.iter().copied().collect(),
                 }),
                 RefEventKind::SetPieceTaken { team, seconds } => {
+                    tracing::debug!(
+                        "set piece taken t={:.2} by {team:?} after {seconds:.2} s at ({:.2},{:.2})",
+                        e.time,
+                        self.world.ball.pos.x,
+                        self.world.ball.pos.y
+                    );
                     let t = &mut self.stats.teams[team_index(team)];
                     t.set_pieces += 1;
                     t.set_piece_seconds += seconds as f64;
