@@ -76,6 +76,13 @@ pub fn shoot_decision(
     })
 }
 
+/// A shot whose open angle (rad) beats the one for its distance (m) to their goal's centre is
+/// taken at once, pass or no pass. Halved from (2.5, 0.035), (4.5, 0.07), (6.5, 0.14): against
+/// `press`'s wall ours shot 3.5–3.9 times a match (the issue asks one a minute); halved, 5.7–5.8,
+/// with results as good or better (seeds 101..500: 261 / 130 / 9, 417 : 37 against
+/// 254 / 132 / 14, 424 : 53; `zone` 41..140: 89 / 11 / 0, 186 : 0 against 85 / 15 / 0, 174 : 0).
+const SHOOT_OPEN_ANGLES: [(f32, f32); 3] = [(2.5, 0.0175), (4.5, 0.035), (6.5, 0.07)];
+
 /// The leader's decision: a clearly open shot wins, else the planner's pass when it beats the
 /// shot, else the shot when there is one, else a clearance forward.
 pub fn decide(
@@ -89,9 +96,9 @@ pub fn decide(
     let goal_dist = (world.field.their_goal() - from).norm();
     let shot = best_shot(world, from, Some(leader.id));
     if let Some((point, angle)) = shot
-        && ((goal_dist < 4.5 && angle > 0.07)
-            || (goal_dist < 6.5 && angle > 0.14)
-            || (goal_dist < 2.5 && angle > 0.035))
+        && SHOOT_OPEN_ANGLES
+            .iter()
+            .any(|&(within, open)| goal_dist < within && angle > open)
     {
         return Decision::Shoot {
             point,
@@ -439,6 +446,82 @@ mod tests {
         assert!(
             blocked(&w, KickMode::Flat),
             "a teammate in the way deflects it"
+        );
+    }
+
+    /// A chip hits a body standing at the ball before it rises over it; one beside the ball's
+    /// way, level with the ball or behind it, it misses.
+    #[test]
+    fn a_kick_hits_a_body_at_the_ball_only_in_its_way() {
+        let config = Config::builtin().unwrap();
+        let low = chip_low_reach(&config, 4.0);
+        assert!(
+            (0.15..0.25).contains(&low),
+            "a 4 m/s chip is low for {low:.3} m"
+        );
+        let mut w = world();
+        w.theirs.push(Robot::at_rest(7, Vec2::new(0.13, 0.0), 0.0));
+        let hits = |w: &World, dir: Vec2, mode| {
+            kick_hits_body(w, &config, Vec2::zeros(), dir, mode, 4.0, 1, 0.0)
+        };
+        let along = |deg: f32| Vec2::new(deg.to_radians().cos(), deg.to_radians().sin());
+        assert!(
+            hits(&w, along(0.0), KickMode::Chip),
+            "a chip into the presser"
+        );
+        assert!(hits(&w, along(0.0), KickMode::Flat));
+        assert!(
+            hits(&w, along(50.0), KickMode::Chip),
+            "50° off still grazes it"
+        );
+        assert!(!hits(&w, along(70.0), KickMode::Chip), "70° off it passes");
+        assert!(!hits(&w, along(180.0), KickMode::Chip), "away from it");
+        // 0.6 m ahead: a chip is over it by then, a flat ball beyond the near stretch.
+        w.theirs[0].pos = Vec2::new(0.6, 0.0);
+        assert!(!hits(&w, along(0.0), KickMode::Chip));
+        assert!(!hits(&w, along(0.0), KickMode::Flat));
+        // The kicker itself (robot 1, behind the ball) never counts; a teammate ahead does.
+        w.theirs.clear();
+        w.ours.push(Robot::at_rest(3, Vec2::new(0.12, 0.05), 0.0));
+        assert!(hits(&w, along(0.0), KickMode::Chip));
+    }
+
+    /// With a narrow gap in a wall (about 0.05 rad open from 4 m) the leader shoots rather
+    /// than pass to a teammate with a good shot of its own (before, it passed: it shot from
+    /// 4 m only through 0.07 rad); through a gap of a third of that it passes.
+    #[test]
+    fn a_narrow_open_angle_from_four_metres_is_shot() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let goal = field.their_goal();
+        let from = goal - Vec2::new(4.0, 0.0);
+        let decide_with_gap = |gap: f32| {
+            let mut w = World::empty(field);
+            let ball = Ball::at_rest(from);
+            w.ball = Some(ball);
+            let leader = Robot::at_rest(1, from - Vec2::new(0.11, 0.0), 0.0);
+            w.ours.push(leader);
+            w.ours
+                .push(Robot::at_rest(2, Vec2::new(goal.x - 2.0, 2.5), 0.0));
+            // A wall 1 m out that leaves `gap` (m) open between two robots' reach.
+            let wall_x = goal.x - 1.0;
+            let reach = 0.09 + crate::ai::skills::BALL_RADIUS + 0.01;
+            for k in 0..6 {
+                let y = gap / 2.0 + reach + k as f32 * 0.18;
+                w.theirs
+                    .push(Robot::at_rest(10 + k, Vec2::new(wall_x, y), 0.0));
+                w.theirs
+                    .push(Robot::at_rest(20 + k, Vec2::new(wall_x, -y), 0.0));
+            }
+            decide(&w, &leader, &ball, &config, &mut LinePassPlanner)
+        };
+        // Seen from 3 m before the wall a gap g opens about g · 4 / 3 wide at the goal.
+        let open = decide_with_gap(0.16);
+        assert!(matches!(open, Decision::Shoot { .. }), "{open:?}");
+        let shut = decide_with_gap(0.06);
+        assert!(
+            matches!(shut, Decision::Pass { receiver: 2, .. }),
+            "{shut:?}"
         );
     }
 }
