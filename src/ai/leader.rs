@@ -25,8 +25,13 @@ const ESCAPE_MAX_OFF_FORWARD: f32 = 110.0 * std::f32::consts::PI / 180.0;
 /// away, the clearance's ~4 m).
 const ESCAPE_SOFT_SPEED: f32 = 3.0;
 /// How much (m) wider than their bodies [`Team::escape_body_at_ball`] takes robots when it
-/// starts an escape (for the kick's error); a kept escape is dropped only for a true touch.
+/// starts an escape (for the kick's error).
 const ESCAPE_MARGIN: f32 = 0.015;
+/// A kept escape is dropped only when a body, taken this much (m) slimmer than it is, is in its
+/// way: the ball and the presser shift by centimetres while the leader turns.
+const ESCAPE_KEEP_MARGIN: f32 = -0.02;
+/// How long (s) taking the ball on the dribbler goes on at most once begun.
+const TAKE_KEPT: f64 = 1.0;
 /// How long (s) an escape is kept at most while its way stays free.
 const ESCAPE_KEPT: f64 = 1.0;
 /// An escape's ball never comes to rest within this (m) of our defense area.
@@ -231,7 +236,22 @@ impl Team {
         } else {
             self.escape_body_at_ball(world, leader, ball, dir, kick)
         };
-        let grab = !set_piece && kick.is_some() && grab_first(world, skill, leader, ball, dir);
+        // Once begun, taking the ball goes on until it is on the dribbler (or a second passes):
+        // in grSim a leader switching between taking the ball and walking round it as the
+        // escape's direction moved stood 2 s beside a presser without a kick.
+        let taking = self.taking.is_some_and(|(id, since)| {
+            id == leader.id
+                && world.time - since < TAKE_KEPT
+                && (ball.pos - leader.pos).norm() < GRAB_WITHIN
+                && !skills::ball_at_kicker(skill, leader, ball)
+        });
+        let grab =
+            !set_piece && kick.is_some() && (taking || grab_first(world, skill, leader, ball, dir));
+        if !grab {
+            self.taking = None;
+        } else if !taking {
+            self.taking = Some((leader.id, world.time));
+        }
         let cmd = if grab {
             // Take the ball on the dribbler from the side the leader comes from; once it is
             // there, the turn is a pivot (`kick_ball`'s dribble branch).
@@ -268,8 +288,8 @@ impl Team {
 
     /// A kick that would run into a body standing at the ball ([`attack::kick_hits_body`],
     /// e.g. a presser against the ball's far side): the leader turns it instead, to the free
-    /// direction nearest the wanted one (10° steps, within 110° of straight up the field, never
-    /// at our goal), as a clearance chip (or a softer one, [`ESCAPE_SOFT_SPEED`]) that comes to
+    /// direction nearest the way it faces once at the ball, the wanted one before (10° steps,
+    /// within 110° of straight up the field, never at our goal), as a clearance chip (or a softer one, [`ESCAPE_SOFT_SPEED`]) that comes to
     /// rest in the field and off our area; the pass planned along the old line is
     /// dropped, and the escape kept (`escape`, up to [`ESCAPE_KEPT`]) while the leader turns.
     /// Otherwise, and when no direction is free, everything is passed through.
@@ -296,7 +316,16 @@ impl Team {
         if let Some((id, d, speed, since)) = self.escape
             && id == leader.id
             && world.time - since < ESCAPE_KEPT
-            && !attack::kick_hits_body(world, config, ball.pos, d, KickMode::Chip, speed, id, 0.0)
+            && !attack::kick_hits_body(
+                world,
+                config,
+                ball.pos,
+                d,
+                KickMode::Chip,
+                speed,
+                id,
+                ESCAPE_KEEP_MARGIN,
+            )
         {
             return (d, Some(chip(speed)));
         }
@@ -330,8 +359,8 @@ impl Team {
         } else {
             unit
         };
-        let free = (0..=ESCAPE_STEPS)
-            .flat_map(|k| [k as f32, -(k as f32)])
+        let free = std::iter::once(0.0)
+            .chain((1..=ESCAPE_STEPS).flat_map(|k| [k as f32, -(k as f32)]))
             .map(|k| nalgebra::Rotation2::new((k * 10.0f32).to_radians()) * from_dir)
             .filter(|d| d.x >= ESCAPE_MAX_OFF_FORWARD.cos() && !at_our_goal(*d))
             .flat_map(|d| speeds.map(|s| (d, s)))

@@ -152,6 +152,8 @@ pub struct Team {
     /// The leader's turned kick away from a body at the ball (leader, direction, chip speed,
     /// since; see `Team::escape_body_at_ball`), kept while the leader turns to it.
     escape: Option<(u32, Vec2, f32, f64)>,
+    /// The leader taking the ball on its dribbler to turn with it (leader, since).
+    taking: Option<(u32, f64)>,
     /// What each robot did last tick: (id, role, target), for tests and tracing.
     pub roles: Vec<(u32, String, Vec2)>,
     /// `TIKITAKA_TRACE_ROBOT=id[,id…]` (or `all`) prints those robots' roles, targets and
@@ -231,6 +233,7 @@ impl Team {
             set_piece_ball: None,
             held: None,
             escape: None,
+            taking: None,
             roles: Vec::new(),
             trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT")
                 .ok()
