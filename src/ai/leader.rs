@@ -16,6 +16,10 @@ use skills::SkillContext;
 const GRAB_WITHIN: f32 = 0.5;
 /// See [`GRAB_WITHIN`] (rad).
 const GRAB_TURN: f32 = 0.7;
+/// Never within this (m) of our defense area: in grSim a leader pivoting with the ball 0.12 m
+/// off the area's corner lost it (grSim's dribbler did not carry it round) and their attacker
+/// scored from it.
+const GRAB_OFF_OUR_AREA: f32 = 0.6;
 
 /// How many 10° steps either way [`Team::escape_body_at_ball`] looks for a free direction.
 const ESCAPE_STEPS: usize = 18;
@@ -39,7 +43,8 @@ const ESCAPE_KEEPS_OFF_OUR_AREA: f32 = 1.0;
 
 /// Whether the leader should take the ball on its dribbler from the side it comes from, and
 /// turn with it, rather than walk round it to kick along `dir`: with an opponent at the ball
-/// ([`attack::contested`]), close to it, for a turn over [`GRAB_TURN`]. Walking round the ball
+/// ([`attack::contested`]), close to it, for a turn over [`GRAB_TURN`], not by our area
+/// ([`GRAB_OFF_OUR_AREA`]). Walking round the ball
 /// next to a robot is what the planner's robot clearance forbids (a leader stood still by a
 /// presser), and slow; a pivot with the ball takes a third of a second.
 fn grab_first(world: &World, skill: &SkillContext, leader: &Robot, ball: &Ball, dir: Vec2) -> bool {
@@ -49,6 +54,7 @@ fn grab_first(world: &World, skill: &SkillContext, leader: &Robot, ball: &Ball, 
         && to_ball.norm() > 1e-6
         && !skills::ball_at_kicker(skill, leader, ball)
         && attack::contested(world, ball)
+        && !world.field.in_our_defense_area(ball.pos, GRAB_OFF_OUR_AREA)
         && to_ball.normalize().dot(&dir.normalize()) < GRAB_TURN.cos()
 }
 
