@@ -45,17 +45,22 @@ pub fn go_to(
     RobotCommand {
         id: robot.id,
         vel,
-        angular: turn_to(
-            robot.orientation,
-            robot.angular_vel,
-            face,
-            ctx.config.robot.vel_max_w,
-            ctx.config.robot.acc_max_w,
-            ctx.period,
-        ),
+        angular: face_towards(ctx, robot, face),
         kick: None,
         dribbler: 0.0,
     }
+}
+
+/// The turn rate (rad/s) that brings `robot` to face `face` within the robot's turn limits.
+fn face_towards(ctx: &SkillContext, robot: &Robot, face: f32) -> f32 {
+    turn_to(
+        robot.orientation,
+        robot.angular_vel,
+        face,
+        ctx.config.robot.vel_max_w,
+        ctx.config.robot.acc_max_w,
+        ctx.period,
+    )
 }
 
 /// Angle of a direction vector.
@@ -155,14 +160,7 @@ pub fn kick_ball_with_run_up(
         return cmd;
     }
     let aligned = along < -touch + 0.03 && lateral < 0.025 && heading_err < 0.12;
-    let angular = turn_to(
-        robot.orientation,
-        robot.angular_vel,
-        face,
-        ctx.config.robot.vel_max_w,
-        ctx.config.robot.acc_max_w,
-        ctx.period,
-    );
+    let angular = face_towards(ctx, robot, face);
     if aligned {
         // Final approach: straight through the ball at a moderate speed, correcting sideways.
         let side = rel - dir * along;
@@ -313,14 +311,7 @@ pub fn take_on_dribbler(
     RobotCommand {
         id: robot.id,
         vel: super::motion::keep_out_of_areas(robot.pos, vel, obstacles, limits),
-        angular: turn_to(
-            robot.orientation,
-            robot.angular_vel,
-            face,
-            ctx.config.robot.vel_max_w,
-            ctx.config.robot.acc_max_w,
-            ctx.period,
-        ),
+        angular: face_towards(ctx, robot, face),
         kick: None,
         dribbler: 1.0,
     }
