@@ -41,6 +41,49 @@ const ESCAPE_KEPT: f64 = 1.0;
 /// An escape's ball never comes to rest within this (m) of our defense area.
 const ESCAPE_KEEPS_OFF_OUR_AREA: f32 = 1.0;
 
+/// How long (s) an unkicked pass plan is kept.
+const PLAN_KEPT: f64 = 1.5;
+/// ... in a set piece with the kicker lined up for it ([`lined_up`]); short of the 3 s after
+/// which [`Team::pick_leader`] drops an unkicked plan.
+const SET_PIECE_PLAN_KEPT: f64 = 2.8;
+
+/// Whether `leader` is close to the ball and facing about along `dir`: a kick that way is a
+/// moment away.
+fn lined_up(leader: &Robot, ball: &Ball, dir: Vec2) -> bool {
+    let off = skills::wrap(dir.y.atan2(dir.x) - leader.orientation).abs();
+    (leader.pos - ball.pos).norm() < 0.4 && off < 0.35
+}
+
+/// Time (s) `robot` needs to line up behind a still `ball` for a kick along `dir`: to the run-up
+/// spot, plus [`WALK_ROUND`] when it stands on the ball's far side and must go round it.
+fn set_piece_reach(skill: &SkillContext, robot: &Robot, ball: &Ball, dir: Vec2) -> f32 {
+    let dir = if dir.norm() > 1e-6 {
+        dir.normalize()
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    let spot = skills::run_up_spot(skill, ball.pos, dir, skills::RUN_UP);
+    let t = crate::physics::time_2d(
+        robot.pos,
+        robot.vel,
+        spot,
+        skill.limits.vel_max,
+        skill.limits.acc_max,
+    );
+    let rel = robot.pos - ball.pos;
+    let far_side = rel.dot(&dir) > -skill.touch_distance() && rel.norm() < 1.0;
+    t + if far_side { WALK_ROUND } else { 0.0 }
+}
+
+/// See [`Team::pick_leader`]: our set-piece kicker is kept once this close to the ball (m) ...
+const KICKER_AT_BALL: f32 = 0.5;
+/// ... else unless another robot lines up this much sooner (s).
+const KICKER_KEPT: f32 = 1.0;
+
+/// What going round the ball to its near side costs (s) on top of the way to the run-up spot:
+/// slow, at the ball's clearance (a corner's kicker took 2 s for it).
+const WALK_ROUND: f32 = 1.0;
+
 /// Whether the leader should take the ball on its dribbler from the side it comes from, and
 /// turn with it, rather than walk round it to kick along `dir`: with an opponent at the ball
 /// ([`attack::contested`]), close to it, for a turn over [`GRAB_TURN`], not by our area
@@ -98,9 +141,38 @@ impl Team {
         }
         let candidates = robots.iter().filter(|r| Some(r.id) != self.no_touch);
         let current = self.pass.filter(|p| !p.kicked).map(|p| p.kicker);
-        candidates
+        // Our set piece: who gets behind the ball soonest for the kick (the planned one, else
+        // one at their goal), not who reaches the ball: in a corner the robot that reached the
+        // ball first stood on its far side and took 2 s to walk round it, while the one that
+        // had nearly lined up was sent away.
+        let our_set_piece = matches!(
+            ctx.situation,
+            Situation::Kickoff { ours: true } | Situation::FreeKick { ours: true }
+        );
+        let kick_dir = self
+            .pass
+            .filter(|p| !p.kicked)
+            .map(|p| p.dir)
+            .unwrap_or_else(|| world.field.their_goal() - ball.pos);
+        if !our_set_piece {
+            self.set_piece_kicker = None;
+        }
+        let kicker = self.set_piece_kicker;
+        // The chosen set-piece kicker stays once it is at the ball, else unless another robot
+        // lines up [`KICKER_KEPT`] sooner: its receivers walk towards the ball and would take
+        // the kick over one after the other (a corner went from robot to robot for 7 s).
+        if our_set_piece
+            && let Some(k) = kicker.and_then(|id| robots.iter().find(|r| r.id == id))
+            && Some(k.id) != self.no_touch
+            && (k.pos - ball.pos).norm() < KICKER_AT_BALL
+        {
+            return Some(*k);
+        }
+        let chosen = candidates
             .map(|r| {
-                let t = if ball.vel.norm() > 0.3 {
+                let t = if our_set_piece && ball.vel.norm() <= 0.3 {
+                    set_piece_reach(skill, r, ball, kick_dir)
+                } else if ball.vel.norm() > 0.3 {
                     skills::interception(skill, r, ball).map_or(1e3, |(_, t)| t)
                 } else {
                     crate::physics::time_2d(
@@ -111,11 +183,21 @@ impl Team {
                         skill.limits.acc_max,
                     )
                 };
-                let bonus = if Some(r.id) == current { 0.3 } else { 0.0 };
+                let bonus = if our_set_piece && Some(r.id) == kicker {
+                    KICKER_KEPT
+                } else if Some(r.id) == current {
+                    0.3
+                } else {
+                    0.0
+                };
                 (*r, t - bonus)
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(r, _)| r)
+            .map(|(r, _)| r);
+        if our_set_piece {
+            self.set_piece_kicker = chosen.map(|r| r.id);
+        }
+        chosen
     }
 
     /// The leader's command: set-piece kicks, placement, passes and shots.
@@ -186,7 +268,7 @@ impl Team {
                 },
             )
         } else {
-            self.decide(world, leader, ball, skill)
+            self.decide(world, leader, ball, skill, set_piece)
         };
         self.shown.decision = Some((leader.id, ball.pos, decision));
         let (dir, kick): (Vec2, Option<Kick>) = match decision {
@@ -465,6 +547,7 @@ impl Team {
         leader: &Robot,
         ball: &Ball,
         skill: &SkillContext,
+        set_piece: bool,
     ) -> Decision {
         // An opponent at the ball: no time to walk round it to a pass or a shot; play it away
         // first time, from the side the leader comes from (in grSim a lone attacker kept the
@@ -474,12 +557,20 @@ impl Team {
             self.held = None;
             return attack::clearance(world, leader, ball, &self.config);
         }
-        // Keep an unkicked plan for a while, so the receiver can get there.
+        // Keep an unkicked plan for a while, so the receiver can get there; in a set piece
+        // longer once the kicker is lined up for it (opponents keep their distance, and each
+        // new direction sends the kicker round the ball again: a free kick took 4.7 s as its
+        // pass turned 40° and back every 1.5 s).
         // (Unless a robot has walked into its way since: then choose again.)
         if let Some(p) = self.pass
             && !p.kicked
             && p.kicker == leader.id
-            && world.time - p.since < 1.5
+            && world.time - p.since
+                < if set_piece && lined_up(leader, ball, p.dir) {
+                    SET_PIECE_PLAN_KEPT
+                } else {
+                    PLAN_KEPT
+                }
             && !(self.config.pass.body_check
                 && attack::lane_blocked(
                     world,

@@ -24,6 +24,7 @@ mod goalie;
 mod leader;
 mod placement;
 mod positions;
+pub mod route;
 mod rules;
 mod support;
 
@@ -154,6 +155,8 @@ pub struct Team {
     escape: Option<(u32, Vec2, f32, f64)>,
     /// The leader taking the ball on its dribbler to turn with it (leader, since).
     taking: Option<(u32, f64)>,
+    /// The robot taking our set piece, once chosen (see `Team::pick_leader`).
+    set_piece_kicker: Option<u32>,
     /// What each robot did last tick: (id, role, target), for tests and tracing.
     pub roles: Vec<(u32, String, Vec2)>,
     /// `TIKITAKA_TRACE_ROBOT=id[,id…]` (or `all`) prints those robots' roles, targets and
@@ -234,6 +237,7 @@ impl Team {
             held: None,
             escape: None,
             taking: None,
+            set_piece_kicker: None,
             roles: Vec::new(),
             trace_robot: std::env::var("TIKITAKA_TRACE_ROBOT")
                 .ok()

@@ -345,6 +345,21 @@ fn free_or_around(
                     (w, cost)
                 })
                 .min_by(|a, b| a.1.total_cmp(&b.1));
+            // Where that detour's way on is blocked too, the one-obstacle choice flips from
+            // frame to frame: take the shortest way round all of them ([`super::route`]).
+            // (Blocked on by `o` itself is no flip: the next frame's detour round it goes on.)
+            let boxed = best.is_none_or(|(w, _)| {
+                obstacles.iter().any(|x| {
+                    x.blocks(pos, w, limits.clearance * 0.9)
+                        || (!std::ptr::eq(x, o) && x.blocks(w, goal, limits.clearance * 0.9))
+                })
+            });
+            if boxed
+                && let Some((w, rest)) =
+                    super::route::first_waypoint(pos, goal, obstacles, field, limits.clearance)
+            {
+                return velocity_along(pos, vel, w, limits, rest);
+            }
             match best {
                 Some((w, _)) => velocity_along(pos, vel, w, limits, (goal - w).norm()),
                 // Boxed in: stand still rather than push through.

@@ -85,6 +85,10 @@ const KICK_GAP: f32 = 0.018;
 /// How far (m) behind the ball's touch point a kicker lines up before it creeps in.
 pub const RUN_UP: f32 = 0.12;
 
+/// How far off the kick's line (m) a robot behind the ball, facing the kick, still creeps in
+/// along it rather than going back round to its run-up spot ([`kick_ball_with_run_up`]).
+const IN_LANE: f32 = 0.045;
+
 /// Whether the ball sits at `robot`'s kicker (on the dribbler), moving with the robot.
 pub fn ball_at_kicker(ctx: &SkillContext, robot: &Robot, ball: &Ball) -> bool {
     let heading = Vec2::new(robot.orientation.cos(), robot.orientation.sin());
@@ -178,8 +182,16 @@ pub fn kick_ball_with_run_up(
     }
     // Get behind the ball first, keeping clear of it while on the wrong side.
     let behind = run_up_spot(ctx, ball.pos, dir, run_up);
+    // Already in the lane behind the ball, facing the kick, between the run-up spot and the
+    // ball: creep in along the line. Without this the robot that came a few cm off the line
+    // while creeping counted as beside the ball, went back to its spot and came in again: a
+    // corner kick took 4.8 s of such to-and-fro.
+    let in_lane = heading_err < 0.12
+        && lateral < IN_LANE
+        && along < -touch + 0.005
+        && along > -(touch + run_up + 0.04);
     let mut obs: Vec<Obstacle> = obstacles.to_vec();
-    let wrong_side = along > -touch - 0.05 || lateral > 0.08;
+    let wrong_side = !in_lane && (along > -touch - 0.05 || lateral > 0.08);
     if wrong_side {
         // A short run-up's spot lies closer to the ball: a smaller circle round the ball, so
         // that the planner does not push that spot away.
@@ -193,7 +205,7 @@ pub fn kick_ball_with_run_up(
             radius,
         });
     }
-    let goal = if (robot.pos - behind).norm() < 0.04 && heading_err < 0.12 {
+    let goal = if in_lane || (robot.pos - behind).norm() < 0.04 && heading_err < 0.12 {
         // Lined up at the pre-kick point: creep in.
         ball.pos - dir * (touch + 0.01)
     } else {

@@ -146,6 +146,15 @@ pub fn run(a: &LadderArgs, config: &Config) -> anyhow::Result<()> {
             let report = runner
                 .run(limit, false)
                 .with_context(|| format!("match {seed} against {}", a.opponents[o]))?;
+            tracing::debug!(
+                "ladder match seed {seed} vs {}: {}:{}, balls out {}, fouls {}, longest set piece {:.2} s",
+                a.opponents[o],
+                report.blue.goals,
+                report.yellow.goals,
+                report.blue.balls_out,
+                report.blue.fouls,
+                report.blue.set_piece_seconds_max
+            );
             bar.inc(1);
             Ok((o, report))
         })

@@ -12,7 +12,10 @@
 //! - drives blue robot 0 forward at 1 and 6 m/s: its plateau speed and acceleration;
 //! - kicks flat at 2 to 6 m/s (commanded, as sent to the simulator): the ball's speed 0.1 s
 //!   after it leaves and how far it is 0.5 and 1 s after, on the simulator's clock;
-//! - chips 3 m/s along, 3 m/s up: where and when the ball comes to rest.
+//! - chips 3 m/s along, 3 m/s up: where and when the ball comes to rest;
+//! - pivots blue robot 0 half a turn round a ball held on its dribbler at 2, 3.5 and 5 rad/s
+//!   (the centre moving round the ball, as `skills::pivot_with_ball` commands it): how far it
+//!   turned and whether the ball stayed at the dribbler.
 //!
 //! A probe takes about a minute of wall time. Nothing else may play meanwhile.
 
@@ -83,12 +86,26 @@ pub struct ChipProbe {
     pub rest_time: f32,
 }
 
+/// Half a turn round the ball on the dribbler.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PivotProbe {
+    /// Commanded turn rate (rad/s).
+    pub turn_rate: f32,
+    /// How far the robot turned (degrees; 180 commanded).
+    pub turned_degrees: f32,
+    /// The ball's distance (m) from the dribbler's centre at the end.
+    pub ball_off_dribbler: f32,
+    /// Whether the ball was still at the dribbler (within 3 cm) at the end.
+    pub kept: bool,
+}
+
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ProbeReport {
     pub ball: Vec<BallProbe>,
     pub robot: Vec<RobotProbe>,
     pub kick: Vec<KickProbe>,
     pub chip: Option<ChipProbe>,
+    pub pivot: Vec<PivotProbe>,
     pub vision_frames: u64,
     pub bad_datagrams: u64,
 }
@@ -434,11 +451,16 @@ pub fn probe(config: &Config) -> anyhow::Result<ProbeReport> {
             rest_distance,
             rest_time: t as f32,
         });
+    let mut pivot = Vec::new();
+    for rate in [2.0f32, 3.5, 5.0] {
+        pivot.push(pivot_probe(&mut link, config, kicker, at_plate, rate)?);
+    }
     Ok(ProbeReport {
         ball,
         robot,
         kick,
         chip,
+        pivot,
         vision_frames: link.vision.frames,
         bad_datagrams: link.vision.counters.bad,
     })
@@ -544,6 +566,62 @@ fn kick_track(
     Ok((track, merge_cameras(&link.raw_ball[mark..])))
 }
 
+/// Blue 0 at `robot` facing +x with the ball at its plate (`ball`): the dribbler on for 0.6 s,
+/// then half a turn at `rate` round the ball (the centre moving at `rate` × the ball's
+/// distance, sideways), then 0.3 s still with the dribbler on.
+fn pivot_probe(
+    link: &mut Link,
+    config: &Config,
+    robot: Vec2,
+    ball: Vec2,
+    rate: f32,
+) -> anyhow::Result<PivotProbe> {
+    let hold = |forward: f32, left: f32, angular: f32| GrSimRobotCommand {
+        id: 0,
+        veltangent: forward,
+        velnormal: left,
+        velangular: angular,
+        spinner: true,
+        wheelsspeed: false,
+        ..Default::default()
+    };
+    link.place(config, robot, ball, Vec2::zeros());
+    link.run(0.6, |_| Some(hold(0.0, 0.0, 0.0)), |_, _| {})?;
+    let reach = (ball - robot).norm();
+    let mut start_heading = None;
+    link.run(
+        std::f64::consts::PI / rate as f64,
+        // Round the ball in front: the centre moves to the robot's right as it turns left.
+        |_| Some(hold(0.0, -rate * reach, rate)),
+        |_, w| {
+            if start_heading.is_none() {
+                start_heading = w.ours.iter().find(|r| r.id == 0).map(|r| r.orientation);
+            }
+        },
+    )?;
+    let mut last = None;
+    link.run(
+        0.3,
+        |_| Some(hold(0.0, 0.0, 0.0)),
+        |_, w| {
+            if let (Some(r), Some(b)) = (w.ours.iter().find(|r| r.id == 0), w.ball) {
+                last = Some((r.pos, r.orientation, b.pos));
+            }
+        },
+    )?;
+    let (pos, heading, ball_at) =
+        last.context("blue 0 or the ball was not seen after the pivot")?;
+    let plate = pos + Vec2::new(heading.cos(), heading.sin()) * reach;
+    let off = (ball_at - plate).norm();
+    let turned = crate::world::frame::wrap_angle(heading - start_heading.unwrap_or(0.0));
+    Ok(PivotProbe {
+        turn_rate: rate,
+        turned_degrees: turned.to_degrees().abs(),
+        ball_off_dribbler: off,
+        kept: off < 0.03,
+    })
+}
+
 pub fn run(args: &ProbeArgs, config: &Config) -> anyhow::Result<()> {
     let r = probe(config)?;
     if args.json {
@@ -579,6 +657,15 @@ pub fn run(args: &ProbeArgs, config: &Config) -> anyhow::Result<()> {
         println!(
             "chip {:.0} along / {:.0} up: rests after {:.2} m and {:.2} s",
             c.command_along, c.command_up, c.rest_distance, c.rest_time
+        );
+    }
+    for p in &r.pivot {
+        println!(
+            "pivot half a turn at {:.1} rad/s round the ball on the dribbler: turned {:.0}°, ball {:.3} m off the dribbler ({})",
+            p.turn_rate,
+            p.turned_degrees,
+            p.ball_off_dribbler,
+            if p.kept { "kept" } else { "lost" }
         );
     }
     println!(
