@@ -95,6 +95,8 @@ pub struct PivotProbe {
     pub turned_degrees: f32,
     /// The ball's distance (m) from the dribbler's centre at the end.
     pub ball_off_dribbler: f32,
+    /// ... and the most it was off while the robot turned.
+    pub most_off_while_turning: f32,
     /// Whether the ball was still at the dribbler (within 3 cm) at the end.
     pub kept: bool,
 }
@@ -453,7 +455,11 @@ pub fn probe(config: &Config) -> anyhow::Result<ProbeReport> {
         });
     let mut pivot = Vec::new();
     for rate in [2.0f32, 3.5, 5.0] {
-        pivot.push(pivot_probe(&mut link, config, kicker, at_plate, rate)?);
+        // Not part of the tables the tests hold simulators to: a pivot not seen is left out.
+        match pivot_probe(&mut link, config, kicker, at_plate, rate) {
+            Ok(p) => pivot.push(p),
+            Err(e) => tracing::warn!("pivot at {rate} rad/s: {e}"),
+        }
     }
     Ok(ProbeReport {
         ball,
@@ -589,6 +595,14 @@ fn pivot_probe(
     link.run(0.6, |_| Some(hold(0.0, 0.0, 0.0)), |_, _| {})?;
     let reach = (ball - robot).norm();
     let mut start_heading = None;
+    // The ball's distance from the dribbler's centre on each frame, and the robot's heading.
+    let mut seen: Vec<(f32, f32)> = Vec::new();
+    let look = |seen: &mut Vec<(f32, f32)>, w: &World| {
+        if let (Some(r), Some(b)) = (w.ours.iter().find(|r| r.id == 0), w.ball) {
+            let plate = r.pos + Vec2::new(r.orientation.cos(), r.orientation.sin()) * reach;
+            seen.push(((b.pos - plate).norm(), r.orientation));
+        }
+    };
     link.run(
         std::f64::consts::PI / rate as f64,
         // Round the ball in front: the centre moves to the robot's right as it turns left.
@@ -597,27 +611,24 @@ fn pivot_probe(
             if start_heading.is_none() {
                 start_heading = w.ours.iter().find(|r| r.id == 0).map(|r| r.orientation);
             }
+            look(&mut seen, w);
         },
     )?;
-    let mut last = None;
+    let turning = seen.len();
     link.run(
         0.3,
         |_| Some(hold(0.0, 0.0, 0.0)),
-        |_, w| {
-            if let (Some(r), Some(b)) = (w.ours.iter().find(|r| r.id == 0), w.ball) {
-                last = Some((r.pos, r.orientation, b.pos));
-            }
-        },
+        |_, w| look(&mut seen, w),
     )?;
-    let (pos, heading, ball_at) =
-        last.context("blue 0 or the ball was not seen after the pivot")?;
-    let plate = pos + Vec2::new(heading.cos(), heading.sin()) * reach;
-    let off = (ball_at - plate).norm();
+    let &(off, heading) = seen
+        .last()
+        .context("blue 0 and the ball were not seen together during the pivot")?;
     let turned = crate::world::frame::wrap_angle(heading - start_heading.unwrap_or(0.0));
     Ok(PivotProbe {
         turn_rate: rate,
         turned_degrees: turned.to_degrees().abs(),
         ball_off_dribbler: off,
+        most_off_while_turning: seen[..turning].iter().map(|s| s.0).fold(0.0, f32::max),
         kept: off < 0.03,
     })
 }
@@ -661,11 +672,12 @@ pub fn run(args: &ProbeArgs, config: &Config) -> anyhow::Result<()> {
     }
     for p in &r.pivot {
         println!(
-            "pivot half a turn at {:.1} rad/s round the ball on the dribbler: turned {:.0}°, ball {:.3} m off the dribbler ({})",
+            "pivot half a turn at {:.1} rad/s round the ball on the dribbler: turned {:.0}°, ball {:.3} m off the dribbler ({}; at most {:.3} m while turning)",
             p.turn_rate,
             p.turned_degrees,
             p.ball_off_dribbler,
-            if p.kept { "kept" } else { "lost" }
+            if p.kept { "kept" } else { "lost" },
+            p.most_off_while_turning
         );
     }
     println!(
