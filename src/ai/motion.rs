@@ -102,7 +102,7 @@ impl Obstacle {
     }
 
     /// Points to drive around the obstacle, at `clearance` outside it.
-    fn waypoints(&self, from: Vec2, clearance: f32) -> Vec<Vec2> {
+    pub(super) fn waypoints(&self, from: Vec2, clearance: f32) -> Vec<Vec2> {
         match *self {
             Obstacle::Circle { center, radius } => {
                 let r = radius + clearance;
@@ -345,14 +345,16 @@ fn free_or_around(
                     (w, cost)
                 })
                 .min_by(|a, b| a.1.total_cmp(&b.1));
-            // Where that detour's way on is blocked too, the one-obstacle choice flips from
-            // frame to frame: take the shortest way round all of them ([`super::route`]).
-            // (Blocked on by `o` itself is no flip: the next frame's detour round it goes on.)
+            // Where that detour's way on is blocked by another obstacle too, the one-obstacle
+            // choice flips from frame to frame: take the shortest way round all of them
+            // ([`super::route`]). Blocked on by `o` itself is no flip: the next frame's detour
+            // round it goes on. (Calling the route also where the first leg grazed an obstacle
+            // sent a leader round a still ball by our area for 2.5 s: the route's rings are
+            // coarser than the small circle round the ball.)
             let boxed = best.is_none_or(|(w, _)| {
-                obstacles.iter().any(|x| {
-                    x.blocks(pos, w, limits.clearance * 0.9)
-                        || (!std::ptr::eq(x, o) && x.blocks(w, goal, limits.clearance * 0.9))
-                })
+                obstacles
+                    .iter()
+                    .any(|x| !std::ptr::eq(x, o) && x.blocks(w, goal, limits.clearance * 0.9))
             });
             if boxed
                 && let Some((w, rest)) =

@@ -82,7 +82,7 @@ pub fn first_waypoint(
 }
 
 /// The graph's points round `o`: a ring round discs, round both ends of capsules, the
-/// corners of rectangles (as [`Obstacle`]'s own waypoints, a little outside the clearance).
+/// corners of rectangles (a little outside the clearance, as the detour's own waypoints).
 fn corners(o: &Obstacle, clearance: f32) -> Vec<Vec2> {
     let ring = |c: Vec2, r: f32| {
         (0..AROUND).map(move |k| {
@@ -96,15 +96,8 @@ fn corners(o: &Obstacle, clearance: f32) -> Vec<Vec2> {
             let r = (radius + clearance) * 1.15;
             ring(a, r).chain(ring(b, r)).collect()
         }
-        Obstacle::Rect { min, max } => {
-            let c = clearance * 1.2;
-            vec![
-                Vec2::new(min.x - c, min.y - c),
-                Vec2::new(min.x - c, max.y + c),
-                Vec2::new(max.x + c, min.y - c),
-                Vec2::new(max.x + c, max.y + c),
-            ]
-        }
+        // A box's waypoints do not depend on where the robot comes from.
+        Obstacle::Rect { .. } => o.waypoints(Vec2::zeros(), clearance),
     }
 }
 
