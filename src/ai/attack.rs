@@ -112,11 +112,7 @@ pub fn decide(
         let aim = shot.map_or(world.field.their_goal(), |(p, _)| p);
         let dir = aim - from;
         return Decision::Hold {
-            dir: if dir.norm() > 1e-6 {
-                dir.normalize()
-            } else {
-                Vec2::new(1.0, 0.0)
-            },
+            dir: skills::unit(dir),
         };
     }
     let shot_value = shot

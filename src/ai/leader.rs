@@ -50,18 +50,14 @@ const SET_PIECE_PLAN_KEPT: f64 = 2.8;
 /// Whether `leader` is close to the ball and facing about along `dir`: a kick that way is a
 /// moment away.
 fn lined_up(leader: &Robot, ball: &Ball, dir: Vec2) -> bool {
-    let off = skills::wrap(dir.y.atan2(dir.x) - leader.orientation).abs();
+    let off = skills::wrap(skills::angle_of(dir) - leader.orientation).abs();
     (leader.pos - ball.pos).norm() < 0.4 && off < 0.35
 }
 
 /// Time (s) `robot` needs to line up behind a still `ball` for a kick along `dir`: to the run-up
 /// spot, plus [`WALK_ROUND`] when it stands on the ball's far side and must go round it.
 fn set_piece_reach(skill: &SkillContext, robot: &Robot, ball: &Ball, dir: Vec2) -> f32 {
-    let dir = if dir.norm() > 1e-6 {
-        dir.normalize()
-    } else {
-        Vec2::new(1.0, 0.0)
-    };
+    let dir = skills::unit(dir);
     let spot = skills::run_up_spot(skill, ball.pos, dir, skills::RUN_UP);
     let t = crate::physics::time_2d(
         robot.pos,

@@ -63,6 +63,11 @@ fn face_towards(ctx: &SkillContext, robot: &Robot, face: f32) -> f32 {
     )
 }
 
+/// `v` scaled to length 1 (+x for a zero vector).
+pub fn unit(v: Vec2) -> Vec2 {
+    v.try_normalize(1e-6).unwrap_or_else(|| Vec2::new(1.0, 0.0))
+}
+
 /// Angle of a direction vector.
 pub fn angle_of(v: Vec2) -> f32 {
     v.y.atan2(v.x)
@@ -139,11 +144,7 @@ pub fn kick_ball_with_run_up(
     limits: &MoveLimits,
     run_up: f32,
 ) -> RobotCommand {
-    let dir = if dir.norm() > 1e-6 {
-        dir.normalize()
-    } else {
-        Vec2::new(1.0, 0.0)
-    };
+    let dir = unit(dir);
     let face = angle_of(dir);
     let rel = robot.pos - ball.pos;
     let along = rel.dot(&dir); // negative: behind the ball

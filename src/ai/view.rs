@@ -4,6 +4,7 @@
 
 use super::Team;
 use super::attack::Decision;
+use super::skills::unit;
 use crate::command::RobotCommand;
 use crate::config::KickMode;
 use crate::geometry::Vec2;
@@ -178,9 +179,4 @@ fn planned_path(pos: Vec2, vel: Vec2, target: Vec2, vmax: f32, amax: f32) -> Vec
     (0..=POINTS)
         .map(|i| traj.pos(d * i as f32 / POINTS as f32))
         .collect()
-}
-
-/// `v` scaled to length 1 (+x for a zero vector).
-fn unit(v: Vec2) -> Vec2 {
-    v.try_normalize(1e-6).unwrap_or_else(|| Vec2::new(1.0, 0.0))
 }

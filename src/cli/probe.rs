@@ -582,17 +582,14 @@ fn pivot_probe(
     ball: Vec2,
     rate: f32,
 ) -> anyhow::Result<PivotProbe> {
-    let hold = |forward: f32, left: f32, angular: f32| GrSimRobotCommand {
-        id: 0,
-        veltangent: forward,
+    let hold = |left: f32, angular: f32| GrSimRobotCommand {
         velnormal: left,
         velangular: angular,
         spinner: true,
-        wheelsspeed: false,
-        ..Default::default()
+        ..drive(0.0, 0.0, 0.0)
     };
     link.place(config, robot, ball, Vec2::zeros());
-    link.run(0.6, |_| Some(hold(0.0, 0.0, 0.0)), |_, _| {})?;
+    link.run(0.6, |_| Some(hold(0.0, 0.0)), |_, _| {})?;
     let reach = (ball - robot).norm();
     let mut start_heading = None;
     // The ball's distance from the dribbler's centre on each frame, and the robot's heading.
@@ -606,7 +603,7 @@ fn pivot_probe(
     link.run(
         std::f64::consts::PI / rate as f64,
         // Round the ball in front: the centre moves to the robot's right as it turns left.
-        |_| Some(hold(0.0, -rate * reach, rate)),
+        |_| Some(hold(-rate * reach, rate)),
         |_, w| {
             if start_heading.is_none() {
                 start_heading = w.ours.iter().find(|r| r.id == 0).map(|r| r.orientation);
@@ -615,11 +612,7 @@ fn pivot_probe(
         },
     )?;
     let turning = seen.len();
-    link.run(
-        0.3,
-        |_| Some(hold(0.0, 0.0, 0.0)),
-        |_, w| look(&mut seen, w),
-    )?;
+    link.run(0.3, |_| Some(hold(0.0, 0.0)), |_, w| look(&mut seen, w))?;
     let &(off, heading) = seen
         .last()
         .context("blue 0 and the ball were not seen together during the pivot")?;
