@@ -256,6 +256,12 @@ impl Team {
         {
             self.no_touch = Some(leader.id);
         }
+        // The plan being replaced: while the next one is searched for, a set-piece kicker
+        // keeps facing its way rather than turn to the shot's aim and back.
+        let previous_dir = self
+            .pass
+            .filter(|p| !p.kicked && p.kicker == leader.id)
+            .map(|p| p.dir);
         let decision = if matches!(ctx.situation, Situation::Penalty { .. }) {
             attack::shoot_decision(world, ball.pos, leader.id, &self.config).unwrap_or(
                 Decision::Shoot {
@@ -303,6 +309,7 @@ impl Team {
                     speed,
                 }),
             ),
+            Decision::Hold { dir } if set_piece => (previous_dir.unwrap_or(dir), None),
             Decision::Hold { dir } => (dir, None),
         };
         let (dir, kick, run_up, obs_no_ball) = self.line_up_by_our_area(
@@ -336,7 +343,19 @@ impl Team {
         } else if !taking {
             self.taking = Some((leader.id, world.time));
         }
-        let cmd = if grab {
+        let hold = matches!(decision, Decision::Hold { .. });
+        let cmd = if set_piece && hold {
+            // Any touch of a set piece's ball is its kick: wait without one.
+            skills::wait_to_kick(
+                skill,
+                leader,
+                ball,
+                dir,
+                &obs_no_ball,
+                &skill.limits,
+                run_up,
+            )
+        } else if grab {
             // Take the ball on the dribbler from the side the leader comes from; once it is
             // there, the turn is a pivot (`kick_ball`'s dribble branch).
             skills::take_on_dribbler(skill, leader, ball, &obs_no_ball, &skill.limits)

@@ -234,6 +234,41 @@ pub fn kick_ball_with_run_up(
     }
 }
 
+/// Waits to kick along `dir` without touching the ball: the set-piece kicker's command while
+/// the pass search for its next plan runs ([`super::attack::Decision::Hold`]). Near the ball
+/// on its near side it stands, facing the kick; elsewhere it goes to its run-up spot as
+/// [`kick_ball_with_run_up`] does. Holding with the dribbler on (open play's hold) pushed a
+/// free kick's ball 4 cm: our keeper counted that as its kick, the referee did not, and the
+/// free kick took 5.4 s.
+pub fn wait_to_kick(
+    ctx: &SkillContext,
+    robot: &Robot,
+    ball: &Ball,
+    dir: Vec2,
+    obstacles: &[Obstacle],
+    limits: &MoveLimits,
+    run_up: f32,
+) -> RobotCommand {
+    let dir = unit(dir);
+    let rel = robot.pos - ball.pos;
+    let along = rel.dot(&dir);
+    let lateral = (rel - dir * along).norm();
+    let touch = ctx.touch_distance();
+    let near_side = along < -touch + 0.03 && along > -(touch + run_up + 0.04) && lateral < 0.08;
+    if near_side {
+        return RobotCommand {
+            id: robot.id,
+            vel: Vec2::zeros(),
+            angular: face_towards(ctx, robot, angle_of(dir)),
+            kick: None,
+            dribbler: 0.0,
+        };
+    }
+    kick_ball_with_run_up(
+        ctx, robot, ball, dir, None, false, obstacles, limits, run_up,
+    )
+}
+
 /// The chip speed of every clearance (the leader's and the keeper's): at most 4 m/s, short of
 /// the chip limit.
 pub fn clearance_speed(config: &Config) -> f32 {
@@ -1176,6 +1211,45 @@ mod tests {
             cmd.dribbler > 0.0 || cmd.kick.is_some(),
             "the keeper lets go of the ball on its dribbler: {cmd:?}"
         );
+    }
+
+    /// A set-piece kicker lined up right behind the ball while its next pass is searched for
+    /// stands still, dribbler off; the hold of open play pushes the ball (in a free kick that
+    /// push is the kick: our keeper's took 5.4 s, seed 190 against `press`).
+    #[test]
+    fn a_set_piece_kicker_waiting_for_its_pass_does_not_touch_the_ball() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let ctx = test_context(&config, &field);
+        let ball = Ball {
+            pos: Vec2::new(-3.87, 0.68),
+            vel: Vec2::zeros(),
+            z: 0.0,
+            sliding: false,
+        };
+        let dir = Vec2::new(1.0, 0.0);
+        let robot = Robot::at_rest(0, ball.pos - dir * (ctx.touch_distance() + 0.01), 0.0);
+        let push = kick_ball_with_run_up(
+            &ctx,
+            &robot,
+            &ball,
+            dir,
+            None,
+            false,
+            &[],
+            &ctx.limits,
+            RUN_UP,
+        );
+        assert!(push.vel.x > 0.2 && push.dribbler > 0.0, "{push:?}");
+        let wait = wait_to_kick(&ctx, &robot, &ball, dir, &[], &ctx.limits, RUN_UP);
+        assert!(
+            wait.vel.norm() < 1e-6 && wait.dribbler == 0.0 && wait.kick.is_none(),
+            "{wait:?}"
+        );
+        // On the far side it still walks round to its run-up spot.
+        let far = Robot::at_rest(0, ball.pos + dir * 0.3, 0.0);
+        let round = wait_to_kick(&ctx, &far, &ball, dir, &[], &ctx.limits, RUN_UP);
+        assert!(round.vel.norm() > 0.03 && round.kick.is_none(), "{round:?}");
     }
 
     /// A save's rebound rolling out of the area, no shot: the keeper goes to meet it instead
