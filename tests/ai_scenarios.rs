@@ -473,6 +473,45 @@ fn a_free_kick_by_the_touch_line_is_taken_with_an_opponent_behind_the_leader() {
     );
 }
 
+/// Seed 385 against press: our corner kick 0.04 m from the touch line, the pass played back
+/// along the goal line to a receiver by their area. Its run-up spot lay beyond the usable
+/// run-off, where the planner never lets a robot stand: the kicker went to and fro round the
+/// ball for 5 s. It lines up with a shorter run-up; the corner is taken within 4 s from each
+/// of these starts.
+#[test]
+fn a_corner_kick_whose_run_up_spot_lies_beyond_the_run_off_is_taken() {
+    let ball = Vec2::new(5.77, -4.46);
+    let mut slow = Vec::new();
+    for kicker in [
+        Vec2::new(5.79, -4.02),
+        Vec2::new(5.3, -4.2),
+        Vec2::new(6.1, -4.3),
+    ] {
+        let mut s = Scenario::new(
+            &[
+                (9, Vec2::new(-5.8, 0.0)),
+                (7, kicker),
+                (4, Vec2::new(5.2, -3.8)),
+                (2, Vec2::new(4.2, -3.2)),
+            ],
+            &[
+                (0, Vec2::new(5.85, -0.3)),
+                (1, Vec2::new(4.6, -1.2)),
+                (3, Vec2::new(4.7, -2.3)),
+            ],
+            ball,
+            Vec2::zeros(),
+        );
+        let took = s.run_until(&ctx(Situation::FreeKick { ours: true }), 6.0, |s| {
+            (s.world.ball.pos - ball).norm() > 0.05
+        });
+        if !took.is_some_and(|t| t < 4.0) {
+            slow.push((kicker, took, s.robot(TeamColor::Blue, 7).pos));
+        }
+    }
+    assert!(slow.is_empty(), "not taken within 4 s: {slow:?}");
+}
+
 /// grSim against press (ninth session): a still ball 0.10 m off the front of our defense
 /// area, their robot 0.16 m from it on the field side. No field robot can line up behind a
 /// ball that close to the area (its centre must keep 0.11 m off it), and the keeper left it

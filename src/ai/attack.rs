@@ -77,27 +77,29 @@ pub fn shoot_decision(
 }
 
 /// A shot whose open angle (rad) beats the one for its distance (m) to their goal's centre is
-/// taken at once, pass or no pass. Within 4.5 m halved from (2.5, 0.035), (4.5, 0.07): against
-/// `press`'s wall ours shot 3.5–3.9 times a match (the issue asks one a minute). Halving the
-/// 6.5 m one too (0.07) gave 5.7–6.2 shots and the best results (seeds 101..300: 135 / 60 / 5,
-/// 230 : 24), but then the leader shot from the kickoff spot past a standing formation and the
-/// viewer's browser test never saw a pass search; with 0.14 kept there: 124 / 67 / 9, 222 : 35,
-/// 4.5 shots (at the session's start 100 / 85 / 15, 160 : 37).
-const SHOOT_OPEN_ANGLES: [(f32, f32); 3] = [(2.5, 0.0175), (4.5, 0.035), (6.5, 0.14)];
+/// taken at once, pass or no pass. Halved from (2.5, 0.035), (4.5, 0.07), (6.5, 0.14): against
+/// `press`'s wall ours shot 3.5–3.9 times a match with the old ones (the issue asks one a
+/// minute). Not from the kickoff spot (see [`decide`]).
+const SHOOT_OPEN_ANGLES: [(f32, f32); 3] = [(2.5, 0.0175), (4.5, 0.035), (6.5, 0.07)];
 
 /// The leader's decision: a clearly open shot wins, else the planner's pass when it beats the
-/// shot, else the shot when there is one, else a clearance forward.
+/// shot, else the shot when there is one, else a clearance forward. From our `kickoff` the
+/// clearly open shot is not taken: 6 m out past a formation that stands still (and a keeper
+/// set on its line) it is no chance, and the kickoff's pass was never searched (the viewer's
+/// browser test waits for one).
 pub fn decide(
     world: &World,
     leader: &Robot,
     ball: &Ball,
     config: &Config,
     planner: &mut dyn PassPlanner,
+    kickoff: bool,
 ) -> Decision {
     let from = ball.pos;
     let goal_dist = (world.field.their_goal() - from).norm();
     let shot = best_shot(world, from, Some(leader.id));
-    if let Some((point, angle)) = shot
+    if !kickoff
+        && let Some((point, angle)) = shot
         && SHOOT_OPEN_ANGLES
             .iter()
             .any(|&(within, open)| goal_dist < within && angle > open)

@@ -270,7 +270,7 @@ impl Team {
                 },
             )
         } else {
-            self.decide(world, leader, ball, skill, set_piece)
+            self.decide(world, leader, ball, skill, ctx.situation)
         };
         self.shown.decision = Some((leader.id, ball.pos, decision));
         let (dir, kick): (Vec2, Option<Kick>) = match decision {
@@ -496,11 +496,14 @@ impl Team {
         (turned, Some(chip(speed)))
     }
 
-    /// A still ball just off our defense area, to be kicked away from it: the usual run-up
-    /// spot lies in the area's obstacle, where the planner never lets the leader stand (in
-    /// grSim ours circled such balls until their attacker took one and scored). Then, and only
-    /// then, the leader plans with the area slimmed ([`rules::slim_our_area`]) and lines up
-    /// with a shorter run-up or a turned kick ([`skills::line_up`]); a turned kick is a
+    /// A still ball whose usual run-up spot lies where the leader may not stand: in our
+    /// defense area's obstacle (a ball just off the area, kicked away from it; the planner
+    /// never lets the leader stand there, and in grSim ours circled such balls until their
+    /// attacker took one and scored), or beyond the usable run-off by a touch or goal line
+    /// (`motion::clamp_to_field`: a corner kick played back along the goal line; the leader
+    /// went to and fro round the ball for 5 s, seed 385 against `press`). Then, and only then,
+    /// the leader lines up with a shorter run-up or a turned kick ([`skills::line_up`]), by
+    /// our area planning with it slimmed ([`rules::slim_our_area`]); a turned kick is a
     /// clearance (the pass planned along the old line is dropped). Otherwise everything is
     /// passed through, with the usual run-up.
     #[allow(clippy::too_many_arguments)]
@@ -522,25 +525,30 @@ impl Team {
         let f = &world.field;
         let clearance = skill.limits.clearance;
         let usual_spot = skills::run_up_spot(skill, ball.pos, unit, skills::RUN_UP);
-        if !rules::our_area_obstacle(f).contains(usual_spot, clearance) {
+        let beyond_run_off = |p: Vec2| (super::motion::clamp_to_field(p, f) - p).norm() > 1e-4;
+        let by_our_area = rules::our_area_obstacle(f).contains(usual_spot, clearance);
+        if !by_our_area && !beyond_run_off(usual_spot) {
             return (dir, kick, skills::RUN_UP, obstacles);
         }
         // (Their area lies metres away from a ball this close to ours.)
         let slim = rules::slim_area_obstacle(f);
-        let blocked = |p: Vec2| slim.contains(p, clearance);
+        let blocked = |p: Vec2| by_our_area && slim.contains(p, clearance) || beyond_run_off(p);
         let clear_speed = skills::clearance_speed(&self.config);
         let usable =
             |d: Vec2| attack::chip_rests_in_field(world, &self.config, ball.pos, d, clear_speed);
         let Some((turned, run_up)) = skills::line_up(skill, ball.pos, unit, blocked, usable) else {
             return (dir, kick, skills::RUN_UP, obstacles);
         };
-        rules::slim_our_area(&mut obstacles, f);
+        if by_our_area {
+            rules::slim_our_area(&mut obstacles, f);
+        }
         tracing::debug!(
-            "line up t={:.2} robot {} ball ({:.2},{:.2}) by our area: run-up {run_up:.2}, turned {:.0} deg",
+            "line up t={:.2} robot {} ball ({:.2},{:.2}) by {}: run-up {run_up:.2}, turned {:.0} deg",
             world.time,
             leader.id,
             ball.pos.x,
             ball.pos.y,
+            if by_our_area { "our area" } else { "a line" },
             turned.dot(&unit).clamp(-1.0, 1.0).acos().to_degrees()
         );
         let kick = if turned.dot(&unit) < 0.999 {
@@ -562,8 +570,12 @@ impl Team {
         leader: &Robot,
         ball: &Ball,
         skill: &SkillContext,
-        set_piece: bool,
+        situation: Situation,
     ) -> Decision {
+        let set_piece = matches!(
+            situation,
+            Situation::Kickoff { .. } | Situation::FreeKick { .. } | Situation::Penalty { .. }
+        );
         // An opponent at the ball: no time to walk round it to a pass or a shot; play it away
         // first time, from the side the leader comes from (in grSim a lone attacker kept the
         // ball in our half for minutes while ours circled it).
@@ -622,7 +634,15 @@ impl Team {
                 None => d,
             };
         }
-        let d = attack::decide(world, leader, ball, &self.config, self.planner.as_mut());
+        let kickoff = matches!(situation, Situation::Kickoff { .. });
+        let d = attack::decide(
+            world,
+            leader,
+            ball,
+            &self.config,
+            self.planner.as_mut(),
+            kickoff,
+        );
         if matches!(d, Decision::Shoot { .. } | Decision::Clear { .. }) {
             self.held = Some((leader.id, d, world.time));
         }
