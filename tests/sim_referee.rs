@@ -324,6 +324,39 @@ fn without_heights_a_shot_into_the_goal_counts_and_a_ball_seen_behind_it_went_ov
         "{ev:?}"
     );
 
+    // A shot that bounced off the goal's back wall, seen (predicted to now) a little behind
+    // the wall for a frame and then back in the field, is a goal.
+    let mut s = Script::new();
+    s.gc.judge_goals_without_heights();
+    s.kickoff();
+    let (hl, depth) = (s.world.field.half_length, s.world.field.goal_depth);
+    for x in [
+        hl - 0.1,
+        hl + 0.1,
+        hl + depth + 0.16,
+        hl + 0.1,
+        hl - 0.05,
+        hl - 0.2,
+    ] {
+        s.world.ball.pos = Vec2::new(x, 0.1);
+        s.world.time += 1.0 / 60.0;
+        s.gc.update(&s.world, &[]);
+    }
+    for _ in 0..30 {
+        s.world.time += 1.0 / 60.0;
+        s.gc.update(&s.world, &[]);
+    }
+    let ev = s.new_events();
+    assert!(
+        ev.iter().any(|e| matches!(
+            e,
+            RefEventKind::Goal {
+                by: TeamColor::Blue
+            }
+        )),
+        "{ev:?}"
+    );
+
     // A ball seen crossing between the posts and then 2.7 m behind the goal line flew over
     // the goal: out over the goal line, no goal.
     let mut s = Script::new();

@@ -21,10 +21,12 @@ const PLACEMENT_TOLERANCE: f32 = 0.15;
 const MAX_GOAL_HEIGHT: f32 = 0.15;
 /// Without ball heights ([`GameController::judge_goals_without_heights`]) a ball between the
 /// posts is a goal once it has stayed this long (s) within the goal's depth...
-const GOAL_CONFIRM: f64 = 0.25;
+const GOAL_CONFIRM: f64 = 0.4;
 /// ...and not one if it is seen this far (m) behind the goal's back: it went over the goal
-/// (in grSim a shot was seen 2.7 m behind the goal line a second after crossing it).
-const GOAL_BEHIND_MARGIN: f32 = 0.15;
+/// (in grSim a shot was seen 2.7 m behind the goal line a second after crossing it). Not
+/// less: a tracked ball is predicted to now, and a 4 m/s shot that bounced off the back
+/// wall was seen 0.16 m behind it for a frame (three goals in grSim disallowed so).
+const GOAL_BEHIND_MARGIN: f32 = 0.4;
 const LINE_MARGIN: f32 = 0.2;
 /// Robots closer than two radii plus this (m) are in contact.
 const PUSH_CONTACT: f32 = 0.01;
