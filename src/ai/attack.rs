@@ -513,7 +513,7 @@ mod tests {
                 w.theirs
                     .push(Robot::at_rest(20 + k, Vec2::new(wall_x, -y), 0.0));
             }
-            decide(&w, &leader, &ball, &config, &mut LinePassPlanner)
+            decide(&w, &leader, &ball, &config, &mut LinePassPlanner, false)
         };
         // Seen from 3 m before the wall a gap g opens about g · 4 / 3 wide at the goal.
         let open = decide_with_gap(0.16);
@@ -522,6 +522,32 @@ mod tests {
         assert!(
             matches!(shut, Decision::Pass { receiver: 2, .. }),
             "{shut:?}"
+        );
+    }
+
+    /// From 6 m, past a keeper alone on its line, the goal is open far beyond 0.07 rad: the
+    /// leader shoots at once in open play, but from our kickoff it plays its pass.
+    #[test]
+    fn an_open_shot_from_the_kickoff_spot_is_taken_only_in_open_play() {
+        let config = Config::builtin().unwrap();
+        let field = Field::default();
+        let mut w = World::empty(field);
+        let ball = Ball::at_rest(Vec2::zeros());
+        w.ball = Some(ball);
+        let leader = Robot::at_rest(1, Vec2::new(-0.11, 0.0), 0.0);
+        w.ours.push(leader);
+        w.ours.push(Robot::at_rest(2, Vec2::new(-1.0, 2.0), 0.0));
+        w.theirs.push(Robot::at_rest(
+            0,
+            Vec2::new(field.half_length - 0.1, 0.0),
+            0.0,
+        ));
+        let open_play = decide(&w, &leader, &ball, &config, &mut LinePassPlanner, false);
+        assert!(matches!(open_play, Decision::Shoot { .. }), "{open_play:?}");
+        let kickoff = decide(&w, &leader, &ball, &config, &mut LinePassPlanner, true);
+        assert!(
+            matches!(kickoff, Decision::Pass { receiver: 2, .. }),
+            "{kickoff:?}"
         );
     }
 }

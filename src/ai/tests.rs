@@ -132,7 +132,7 @@ fn a_ball_at_an_opponent_in_our_half_is_played_away_first_time() {
     let mut team = Team::new(&config);
     let skill = Team::skill_context(&config, &w.field, Situation::Running);
     let leader = w.ours[1];
-    match team.decide(&w, &leader, &ball, &skill, false) {
+    match team.decide(&w, &leader, &ball, &skill, Situation::Running) {
         Decision::Clear { dir, .. } => {
             // Up the field (never towards our goal), from the side the leader is on.
             assert!(dir.x > 0.3, "cleared towards {dir:?}");
