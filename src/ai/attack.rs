@@ -79,8 +79,11 @@ pub fn shoot_decision(
 /// A shot whose open angle (rad) beats the one for its distance (m) to their goal's centre is
 /// taken at once, pass or no pass. Halved from (2.5, 0.035), (4.5, 0.07), (6.5, 0.14): against
 /// `press`'s wall ours shot 3.5–3.9 times a match with the old ones (the issue asks one a
-/// minute). Not from the kickoff spot (see [`decide`]).
-const SHOOT_OPEN_ANGLES: [(f32, f32); 3] = [(2.5, 0.0175), (4.5, 0.035), (6.5, 0.07)];
+/// minute), 5.3–5.4 with these. Beyond 6 m (the centre mark and behind it) still 0.14: a
+/// leader at the centre mark in play past a formation standing still (the viewer's browser
+/// test, no referee) shot at once and never searched a pass. Not from our kickoff at all (see
+/// [`decide`]).
+const SHOOT_OPEN_ANGLES: [(f32, f32); 4] = [(2.5, 0.0175), (4.5, 0.035), (6.0, 0.07), (6.5, 0.14)];
 
 /// The leader's decision: a clearly open shot wins, else the planner's pass when it beats the
 /// shot, else the shot when there is one, else a clearance forward. From our `kickoff` the
@@ -525,10 +528,10 @@ mod tests {
         );
     }
 
-    /// From 6 m, past a keeper alone on its line, the goal is open far beyond 0.07 rad: the
-    /// leader shoots at once in open play, but from our kickoff it plays its pass.
+    /// From the centre mark with their goal empty (open beyond 0.14 rad) the leader shoots at
+    /// once in open play, but in our kickoff it plays its pass.
     #[test]
-    fn an_open_shot_from_the_kickoff_spot_is_taken_only_in_open_play() {
+    fn a_clearly_open_shot_is_taken_at_once_in_open_play_but_not_in_our_kickoff() {
         let config = Config::builtin().unwrap();
         let field = Field::default();
         let mut w = World::empty(field);
@@ -537,11 +540,6 @@ mod tests {
         let leader = Robot::at_rest(1, Vec2::new(-0.11, 0.0), 0.0);
         w.ours.push(leader);
         w.ours.push(Robot::at_rest(2, Vec2::new(-1.0, 2.0), 0.0));
-        w.theirs.push(Robot::at_rest(
-            0,
-            Vec2::new(field.half_length - 0.1, 0.0),
-            0.0,
-        ));
         let open_play = decide(&w, &leader, &ball, &config, &mut LinePassPlanner, false);
         assert!(matches!(open_play, Decision::Shoot { .. }), "{open_play:?}");
         let kickoff = decide(&w, &leader, &ball, &config, &mut LinePassPlanner, true);
