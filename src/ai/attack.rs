@@ -79,7 +79,7 @@ pub fn shoot_decision(
 /// A shot whose open angle (rad) beats the one for its distance (m) to their goal's centre is
 /// taken at once, pass or no pass. Halved from (2.5, 0.035), (4.5, 0.07), (6.5, 0.14): against
 /// `press`'s wall ours shot 3.5–3.9 times a match with the old ones (the issue asks one a
-/// minute), 5.3–5.4 with these. Beyond 6 m (the centre mark and behind it) still 0.14: a
+/// minute), 5.0–5.3 with these. Beyond 6 m (the centre mark and behind it) still 0.14: a
 /// leader at the centre mark in play past a formation standing still (the viewer's browser
 /// test, no referee) shot at once and never searched a pass. Not from our kickoff at all (see
 /// [`decide`]).
@@ -88,8 +88,7 @@ const SHOOT_OPEN_ANGLES: [(f32, f32); 4] = [(2.5, 0.0175), (4.5, 0.035), (6.0, 0
 /// The leader's decision: a clearly open shot wins, else the planner's pass when it beats the
 /// shot, else the shot when there is one, else a clearance forward. From our `kickoff` the
 /// clearly open shot is not taken: 6 m out past a formation that stands still (and a keeper
-/// set on its line) it is no chance, and the kickoff's pass was never searched (the viewer's
-/// browser test waits for one).
+/// set on its line) it is no chance.
 pub fn decide(
     world: &World,
     leader: &Robot,
