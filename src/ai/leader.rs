@@ -80,6 +80,14 @@ const KICKER_KEPT: f32 = 1.0;
 /// slow, at the ball's clearance (a corner's kicker took 2 s for it).
 const WALK_ROUND: f32 = 1.0;
 
+/// Whether `situation` is a set piece: a kickoff, free kick or penalty (the kick not yet taken).
+fn is_set_piece(situation: Situation) -> bool {
+    matches!(
+        situation,
+        Situation::Kickoff { .. } | Situation::FreeKick { .. } | Situation::Penalty { .. }
+    )
+}
+
 /// Whether the leader should take the ball on its dribbler from the side it comes from, and
 /// turn with it, rather than walk round it to kick along `dir`: with an opponent at the ball
 /// ([`attack::contested`]), close to it, for a turn over [`GRAB_TURN`], not by our area
@@ -240,10 +248,7 @@ impl Team {
         if ball.vel.norm() > 0.6 && !just_kicked && !skills::ball_at_kicker(skill, leader, ball) {
             return skills::receive(skill, leader, ball, &obs_no_ball, &skill.limits);
         }
-        let set_piece = matches!(
-            ctx.situation,
-            Situation::Kickoff { .. } | Situation::FreeKick { .. } | Situation::Penalty { .. }
-        );
+        let set_piece = is_set_piece(ctx.situation);
         // The first contact in a set piece counts as the kick even when it is only a push:
         // from then on this robot may not touch the ball before another robot has.
         // The ball left its set-piece spot: whoever of ours stood at the spot took the kick
@@ -572,10 +577,7 @@ impl Team {
         skill: &SkillContext,
         situation: Situation,
     ) -> Decision {
-        let set_piece = matches!(
-            situation,
-            Situation::Kickoff { .. } | Situation::FreeKick { .. } | Situation::Penalty { .. }
-        );
+        let set_piece = is_set_piece(situation);
         // An opponent at the ball: no time to walk round it to a pass or a shot; play it away
         // first time, from the side the leader comes from (in grSim a lone attacker kept the
         // ball in our half for minutes while ours circled it).

@@ -147,8 +147,7 @@ pub fn kick_ball_with_run_up(
     let dir = unit(dir);
     let face = angle_of(dir);
     let rel = robot.pos - ball.pos;
-    let along = rel.dot(&dir); // negative: behind the ball
-    let lateral = (rel - dir * along).norm();
+    let (along, lateral) = kick_line_offsets(robot, ball, dir);
     let heading_err = wrap(face - robot.orientation).abs();
     let touch = ctx.touch_distance();
     // Kick only when the ball will touch the kicker as the command arrives (within `KICK_GAP`
@@ -234,6 +233,14 @@ pub fn kick_ball_with_run_up(
     }
 }
 
+/// Where `robot` stands relative to a kick of `ball` along the unit vector `dir`: how far along
+/// the kick's line (m; negative behind the ball) and how far off it.
+fn kick_line_offsets(robot: &Robot, ball: &Ball, dir: Vec2) -> (f32, f32) {
+    let rel = robot.pos - ball.pos;
+    let along = rel.dot(&dir);
+    (along, (rel - dir * along).norm())
+}
+
 /// Waits to kick along `dir` without touching the ball: the set-piece kicker's command while
 /// the pass search for its next plan runs ([`super::attack::Decision::Hold`]). Near the ball
 /// on its near side it stands, facing the kick; elsewhere it goes to its run-up spot as
@@ -250,9 +257,7 @@ pub fn wait_to_kick(
     run_up: f32,
 ) -> RobotCommand {
     let dir = unit(dir);
-    let rel = robot.pos - ball.pos;
-    let along = rel.dot(&dir);
-    let lateral = (rel - dir * along).norm();
+    let (along, lateral) = kick_line_offsets(robot, ball, dir);
     let touch = ctx.touch_distance();
     let near_side = along < -touch + 0.03 && along > -(touch + run_up + 0.04) && lateral < 0.08;
     if near_side {
