@@ -420,7 +420,10 @@ pub fn probe(config: &Config) -> anyhow::Result<ProbeReport> {
     let at_plate = kicker + Vec2::new(0.0805 + 0.0215 + 0.002, 0.0);
     let mut kick = Vec::new();
     for k in [2.0f32, 3.0, 4.0, 5.0, 6.0] {
-        let (_, raw) = kick_track(&mut link, config, kicker, at_plate, k, 0.0, 1.3)?;
+        // Recorded 1.6 s, not just past the 1 s sample: the ball's first move can come a few
+        // frames after the kick is sent, and with 1.3 s one grSim run had no frame 1 s after
+        // it (the distance then read 0).
+        let (_, raw) = kick_track(&mut link, config, kicker, at_plate, k, 0.0, 1.6)?;
         // On the simulator's clock, from the first frame that shows the ball moving.
         let t0 = raw
             .iter()
